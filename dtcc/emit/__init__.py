@@ -1,0 +1,1 @@
+"""Emitters: IR programs to Python, C and Markdown."""

@@ -28,10 +28,6 @@ def _precedence(expr: Expr) -> int:
     match expr:
         case BinOp(op=op):
             return _PRECEDENCE[op]
-        case Const(value=value) if value < 0 or str(value).startswith("-"):
-            return 0
-        case Neg():
-            return 0
         case _:
             return _ATOM
 
@@ -52,7 +48,9 @@ def print_expr(
                 return var(index)
             case Neg(operand=operand):
                 inner = go(operand)
-                return f"-{inner}" if _precedence(operand) == _ATOM else f"-({inner})"
+                # "--x" would be C's decrement operator: parenthesise a leading minus.
+                atom = _precedence(operand) == _ATOM and not inner.startswith("-")
+                return f"-{inner}" if atom else f"-({inner})"
             case BinOp(op=op, left=left, right=right):
                 mine = _PRECEDENCE[op]
                 left_text = go(left)

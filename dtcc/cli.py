@@ -1,0 +1,93 @@
+"""The ``dtcc`` command: a thin layer over the public Python API.
+
+Every user mistake surfaces as a ``DtccError`` and is printed as one line,
+``dtcc: error: <where>: <what>``, with exit status 2; ``--debug`` shows the traceback.
+"""
+
+from __future__ import annotations
+
+import sys
+from importlib import import_module
+
+import typer
+
+from dtcc import __version__
+from dtcc.errors import DtccError
+
+__all__ = ["app", "main"]
+
+app = typer.Typer(
+    name="dtcc",
+    help="Evolve, compile and review interpretable decision-tree policies.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+# (module, sub-app name or None for top-level commands). A module that does not exist yet
+# is skipped so the CLI grows issue by issue.
+_COMMANDS: tuple[tuple[str, str | None], ...] = (
+    ("dtcc.commands.grammar", "grammar"),
+    ("dtcc.commands.evolve", None),
+    ("dtcc.commands.test", None),
+    ("dtcc.commands.compile", None),
+    ("dtcc.commands.inspect", None),
+    ("dtcc.commands.simplify", None),
+)
+
+
+def _mount() -> None:
+    for module_name, group in _COMMANDS:
+        try:
+            module = import_module(module_name)
+        except ModuleNotFoundError as exc:
+            if exc.name == module_name:
+                continue
+            raise
+        if group is None:
+            module.register(app)
+        else:
+            app.add_typer(module.app, name=group)
+
+
+@app.callback()
+def _root(
+    version: bool = typer.Option(False, "--version", help="Print the version and exit."),
+    debug: bool = typer.Option(False, "--debug", help="Show tracebacks for errors."),
+) -> None:
+    if version:
+        typer.echo(f"dtcc {__version__}")
+        raise typer.Exit(0)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the console script; returns the exit status."""
+    args = list(sys.argv[1:] if argv is None else argv)
+    debug = "--debug" in args
+    _mount()
+    try:
+        app(args=args, prog_name="dtcc", standalone_mode=False)
+    except DtccError as exc:
+        if debug:
+            raise
+        print(f"dtcc: error: {exc}", file=sys.stderr)
+        return 2
+    except typer.Exit as exc:
+        return int(exc.exit_code or 0)
+    except KeyboardInterrupt:
+        print("dtcc: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # click usage errors arrive here in non-standalone mode
+        import click
+
+        if isinstance(exc, click.ClickException):
+            exc.show()
+            return 2
+        if isinstance(exc, click.exceptions.Abort):
+            return 130
+        raise
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,230 @@
+"""Experiment configuration: TOML → frozen, validated dataclasses, once, at load time.
+
+Each layer owns the dataclass of its parameters (``GEParams`` in ``dtcc.ge``, ``QParams`` in
+``dtcc.rl``); this module only maps TOML tables onto them, rejecting unknown keys and wrong
+types with the key's dotted path, and writes the resolved configuration back as TOML so a
+run directory records exactly what ran.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+import types
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+from dtcc.errors import ConfigError
+from dtcc.ge import GEParams
+from dtcc.rl import QParams
+
+__all__ = [
+    "FitnessConfig",
+    "GrammarConfig",
+    "RunConfig",
+    "RunSettings",
+    "TaskConfig",
+    "TestConfig",
+    "dump_toml",
+    "from_dict",
+    "load",
+]
+
+
+@dataclass(frozen=True)
+class TaskConfig:
+    """Which environment to learn in."""
+
+    env: str = "CartPole-v1"
+    """A gymnasium id (``CartPole-v1``) or an entry point (``my_module:MyEnv-v0``)."""
+    features: Literal["identity", "minmax"] = "identity"
+    """Feature stage between observations and the tree (the oblique grammars use minmax)."""
+
+
+@dataclass(frozen=True)
+class GrammarConfig:
+    """The BNF grammar whose language GE searches."""
+
+    path: str = "cartpole_orthogonal.bnf"
+    """A file path (relative to the config file) or the name of a shipped grammar."""
+    max_wraps: int = 0
+    """Genotype wraps allowed during mapping (the thesis uses none)."""
+
+
+@dataclass(frozen=True)
+class FitnessConfig:
+    """How a tree is scored during the search (thesis Algorithm 3)."""
+
+    episodes: int = 10
+    """Training episodes n_e per evaluation, learning on; the fitness is their mean return."""
+    early_stopping: int = 0
+    """Δ_e: compare means of consecutive windows of this many episodes and stop when the
+    newer is lower (chapter 3.2, LunarLander); 0 disables it."""
+
+
+@dataclass(frozen=True)
+class TestConfig:
+    """How the best tree is tested after the search."""
+
+    episodes: int = 100
+    """Greedy test episodes, learning off, on seeds disjoint from the training seeds."""
+    noise: float = 0.0
+    """Standard deviation of Gaussian noise added to every observation (Figures 3.13–3.15)."""
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    """Seed, parallelism and output of a run."""
+
+    seed: int = 0
+    """The one seed every random draw descends from."""
+    workers: int = 1
+    """Worker processes for fitness evaluation (1 = in this process)."""
+    out: str = "runs/run"
+    """Run directory (relative to the current directory)."""
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """A whole experiment."""
+
+    task: TaskConfig = field(default_factory=TaskConfig)
+    grammar: GrammarConfig = field(default_factory=GrammarConfig)
+    ge: GEParams = field(default_factory=GEParams)
+    qlearning: QParams = field(default_factory=QParams)
+    fitness: FitnessConfig = field(default_factory=FitnessConfig)
+    test: TestConfig = field(default_factory=TestConfig)
+    run: RunSettings = field(default_factory=RunSettings)
+    base_dir: str = "."
+    """Directory relative paths in the config are resolved against (not written to TOML)."""
+
+
+_SECTIONS = ("task", "grammar", "ge", "qlearning", "fitness", "test", "run")
+
+
+def _type_name(tp: Any) -> str:
+    return getattr(tp, "__name__", str(tp).replace("typing.", ""))
+
+
+def _coerce(value: Any, tp: Any, where: str) -> Any:
+    origin = typing.get_origin(tp)
+    if origin is Literal:
+        if value not in typing.get_args(tp):
+            allowed = ", ".join(repr(a) for a in typing.get_args(tp))
+            raise ConfigError(where, f"must be one of {allowed}, got {value!r}")
+        return value
+    if origin in (typing.Union, types.UnionType):
+        for option in typing.get_args(tp):
+            try:
+                return _coerce(value, option, where)
+            except ConfigError:
+                continue
+        raise ConfigError(where, f"expected {_type_name(tp)}, got {value!r}")
+    if origin is tuple:
+        args = typing.get_args(tp)
+        if not isinstance(value, list | tuple):
+            raise ConfigError(where, f"expected a list, got {value!r}")
+        inner = args[0] if args and (len(args) == 2 and args[1] is Ellipsis) else None
+        if inner is None and len(args) != len(value):
+            raise ConfigError(where, f"expected {len(args)} items, got {len(value)}")
+        kinds = [inner] * len(value) if inner is not None else list(args)
+        return tuple(_coerce(v, k, f"{where}[{i}]") for i, (v, k) in enumerate(zip(value, kinds)))
+    return _coerce_scalar(value, tp, where)
+
+
+def _coerce_scalar(value: Any, tp: Any, where: str) -> Any:
+    if tp is type(None):
+        if value is not None:
+            raise ConfigError(where, f"expected nothing, got {value!r}")
+        return None
+    if tp is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(where, f"expected true or false, got {value!r}")
+        return value
+    if tp is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(where, f"expected an integer, got {value!r}")
+        return value
+    if tp is float:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise ConfigError(where, f"expected a number, got {value!r}")
+        if not math.isfinite(value):
+            raise ConfigError(where, f"must be finite, got {value!r}")
+        return float(value)
+    if tp is str:
+        if not isinstance(value, str):
+            raise ConfigError(where, f"expected a string, got {value!r}")
+        return value
+    raise ConfigError(where, f"unsupported field type {_type_name(tp)}")
+
+
+def _build(cls: type[Any], table: Any, where: str) -> Any:
+    if not isinstance(table, dict):
+        raise ConfigError(where, f"expected a table, got {table!r}")
+    hints = typing.get_type_hints(cls)
+    names = {f.name for f in dataclasses.fields(cls) if f.init}
+    for key in table:
+        if key not in names:
+            known = ", ".join(sorted(names))
+            raise ConfigError(f"{where}.{key}", f"unknown key (known: {known})")
+    values = {k: _coerce(v, hints[k], f"{where}.{k}") for k, v in table.items()}
+    try:
+        return cls(**values)
+    except ConfigError:
+        raise
+    except (TypeError, ValueError) as exc:
+        raise ConfigError(where, str(exc)) from exc
+
+
+def from_dict(data: dict[str, Any], base_dir: str = ".", source: str = "config") -> RunConfig:
+    """Build a validated ``RunConfig`` from parsed TOML data."""
+    for key in data:
+        if key not in _SECTIONS:
+            raise ConfigError(f"{source}: {key}", f"unknown section (known: {', '.join(_SECTIONS)})")
+    hints = typing.get_type_hints(RunConfig)
+    sections = {
+        name: _build(hints[name], data.get(name, {}), f"{source}: {name}") for name in _SECTIONS
+    }
+    return RunConfig(**sections, base_dir=base_dir)
+
+
+def load(path: str | Path) -> RunConfig:
+    """Read a TOML experiment file; relative paths in it resolve against its directory."""
+    file = Path(path)
+    try:
+        data = tomllib.loads(file.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise ConfigError(str(file), f"cannot read ({exc.strerror})") from exc
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(str(file), f"not valid TOML ({exc})") from exc
+    return from_dict(data, base_dir=str(file.resolve().parent), source=str(file))
+
+
+def _toml_value(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int | float):
+        return repr(value)
+    if isinstance(value, str):
+        escaped = value.replace("\\", "\\\\").replace('"', '\\"')
+        return f'"{escaped}"'
+    if isinstance(value, tuple | list):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    raise TypeError(f"cannot write {value!r} to TOML")
+
+
+def dump_toml(config: RunConfig) -> str:
+    """The resolved configuration as TOML (every field, defaults included)."""
+    lines: list[str] = []
+    for name in _SECTIONS:
+        section = getattr(config, name)
+        lines.append(f"[{name}]")
+        for f in dataclasses.fields(section):
+            value = getattr(section, f.name)
+            if f.init and value is not None:
+                lines.append(f"{f.name} = {_toml_value(value)}")
+        lines.append("")
+    return "\n".join(lines)

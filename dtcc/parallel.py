@@ -1,0 +1,79 @@
+"""Executors for fitness evaluation: in-process or worker processes, one seam for both.
+
+The evolve loop only ever calls ``map_jobs(executor, jobs)``. Each worker builds its heavy
+state (the environment, compiled-tree cache) once, through ``factory(*args)``, and keeps it
+for every job it is given; results come back in job order, so the outcome does not depend on
+the number of workers. A distributed engine (Dask's ``Client.get_executor()`` is a
+``concurrent.futures.Executor``) plugs in at ``make_executor``.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import Executor, Future, ProcessPoolExecutor
+from typing import Any, TypeVar
+
+__all__ = ["SerialExecutor", "make_executor", "map_jobs"]
+
+T = TypeVar("T")
+
+# The worker object of this process (built by _initialise in each worker process, or in the
+# parent for the serial executor).
+_WORKER: Callable[[Any], Any] | None = None
+
+
+def _initialise(factory: Callable[..., Callable[[Any], Any]], args: tuple[Any, ...]) -> None:
+    global _WORKER
+    _WORKER = factory(*args)
+
+
+def _run(job: Any) -> Any:
+    if _WORKER is None:
+        raise RuntimeError("worker used before its initialiser ran")
+    return _WORKER(job)
+
+
+class SerialExecutor(Executor):
+    """Runs every job at submission, in this process; the default for one worker."""
+
+    def __init__(self, factory: Callable[..., Callable[[Any], Any]], args: tuple[Any, ...]):
+        self._worker = factory(*args)
+
+    def submit(self, fn: Callable[..., T], /, *args: Any, **kwargs: Any) -> Future[T]:
+        """Run ``fn`` now; a job sent through ``_run`` uses this executor's own worker."""
+        future: Future[T] = Future()
+        try:
+            if fn is _run:
+                future.set_result(self._worker(*args))
+            else:
+                future.set_result(fn(*args, **kwargs))
+        except BaseException as exc:  # the caller sees it from future.result()
+            future.set_exception(exc)
+        return future
+
+
+def make_executor(
+    workers: int, factory: Callable[..., Callable[[Any], Any]], args: tuple[Any, ...]
+) -> Executor:
+    """An executor whose workers each hold ``factory(*args)``, built once per process."""
+    if workers <= 1:
+        return SerialExecutor(factory, args)
+    context = multiprocessing.get_context("spawn" if _threads_unsafe() else "fork")
+    return ProcessPoolExecutor(
+        max_workers=workers, mp_context=context, initializer=_initialise,
+        initargs=(factory, args),
+    )
+
+
+def _threads_unsafe() -> bool:
+    # fork is fast and fine on Linux for our single-threaded parent; elsewhere use spawn.
+    import sys
+
+    return sys.platform != "linux"
+
+
+def map_jobs(executor: Executor, jobs: Sequence[Any] | Iterable[Any]) -> list[Any]:
+    """Run jobs on the executor's workers and return their results in job order."""
+    futures = [executor.submit(_run, job) for job in jobs]
+    return [f.result() for f in futures]

@@ -49,7 +49,7 @@ class GrammarConfig:
     """The BNF grammar whose language GE searches."""
 
     path: str = "cartpole_orthogonal.bnf"
-    """A file path (relative to the config file) or the name of a shipped grammar."""
+    """A file path (relative to the config file), else the name of a shipped grammar."""
     max_wraps: int = 0
     """Genotype wraps allowed during mapping (the thesis uses none)."""
 
@@ -64,6 +64,10 @@ class FitnessConfig:
     """Δ_e: compare means of consecutive windows of this many episodes and stop when the
     newer is lower (chapter 3.2, LunarLander); 0 disables it."""
 
+    def __post_init__(self) -> None:
+        _at_least("fitness.episodes", self.episodes, 1)
+        _at_least("fitness.early_stopping", self.early_stopping, 0)
+
 
 @dataclass(frozen=True)
 class TestConfig:
@@ -74,6 +78,10 @@ class TestConfig:
     noise: float = 0.0
     """Standard deviation of Gaussian noise added to every observation (Figures 3.13–3.15)."""
 
+    def __post_init__(self) -> None:
+        _at_least("test.episodes", self.episodes, 1)
+        _at_least("test.noise", self.noise, 0.0)
+
 
 @dataclass(frozen=True)
 class RunSettings:
@@ -81,10 +89,17 @@ class RunSettings:
 
     seed: int = 0
     """The one seed every random draw descends from."""
+    generations: int = 100
+    """n_g: offspring generations after the initial population."""
     workers: int = 1
     """Worker processes for fitness evaluation (1 = in this process)."""
     out: str = "runs/run"
     """Run directory (relative to the current directory)."""
+
+    def __post_init__(self) -> None:
+        _at_least("run.seed", self.seed, 0)
+        _at_least("run.generations", self.generations, 0)
+        _at_least("run.workers", self.workers, 1)
 
 
 @dataclass(frozen=True)
@@ -100,6 +115,11 @@ class RunConfig:
     run: RunSettings = field(default_factory=RunSettings)
     base_dir: str = "."
     """Directory relative paths in the config are resolved against (not written to TOML)."""
+
+
+def _at_least(where: str, value: float, low: float) -> None:
+    if value < low:
+        raise ConfigError(where, f"must be >= {low}, got {value}")
 
 
 _SECTIONS = ("task", "grammar", "ge", "qlearning", "fitness", "test", "run")

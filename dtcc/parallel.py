@@ -10,6 +10,7 @@ the number of workers. A distributed engine (Dask's ``Client.get_executor()`` is
 from __future__ import annotations
 
 import multiprocessing
+import signal
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import Executor, Future, ProcessPoolExecutor
 from typing import Any, TypeVar
@@ -24,6 +25,9 @@ _WORKER: Callable[[Any], Any] | None = None
 
 
 def _initialise(factory: Callable[..., Callable[[Any], Any]], args: tuple[Any, ...]) -> None:
+    # Ctrl-C belongs to the parent, which finishes the generation and checkpoints; a worker
+    # dying on SIGINT mid-job would lose that generation.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     global _WORKER
     _WORKER = factory(*args)
 
@@ -39,6 +43,16 @@ class SerialExecutor(Executor):
 
     def __init__(self, factory: Callable[..., Callable[[Any], Any]], args: tuple[Any, ...]):
         self._worker = factory(*args)
+
+    def run(self, job: Any) -> Any:
+        """Run one job on this executor's worker."""
+        return self._worker(job)
+
+    def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
+        """Release the worker's resources (its environment) if it has a ``close``."""
+        close = getattr(self._worker, "close", None)
+        if callable(close):
+            close()
 
     def submit(self, fn: Callable[..., T], /, *args: Any, **kwargs: Any) -> Future[T]:
         """Run ``fn`` now; a job sent through ``_run`` uses this executor's own worker."""
@@ -73,7 +87,25 @@ def _threads_unsafe() -> bool:
     return sys.platform != "linux"
 
 
-def map_jobs(executor: Executor, jobs: Sequence[Any] | Iterable[Any]) -> list[Any]:
-    """Run jobs on the executor's workers and return their results in job order."""
+def map_jobs(
+    executor: Executor,
+    jobs: Sequence[Any] | Iterable[Any],
+    on_result: Callable[[int], None] | None = None,
+) -> list[Any]:
+    """Run jobs on the executor's workers and return their results in job order.
+
+    ``on_result(1)`` is called as each result arrives (in order), for progress displays.
+    """
+    results = []
+    if isinstance(executor, SerialExecutor):
+        for job in jobs:
+            results.append(executor.run(job))
+            if on_result is not None:
+                on_result(1)
+        return results
     futures = [executor.submit(_run, job) for job in jobs]
-    return [f.result() for f in futures]
+    for future in futures:
+        results.append(future.result())
+        if on_result is not None:
+            on_result(1)
+    return results

@@ -1,1 +1,39 @@
-"""dtcc.rl."""
+"""Q-learning leaves, episode loops, fitness (thesis Algorithm 3) and tree compilation."""
+
+from dtcc.rl.closure import Policy, clear_cache, closure_source, compile_tree
+from dtcc.rl.episodes import episode_seeds, generator, seed_sequence
+from dtcc.rl.fitness import (
+    INVALID_FITNESS,
+    EarlyStopping,
+    Evaluator,
+    TestResult,
+    TrainResult,
+    evaluate_greedy,
+    resolve_leaves,
+    train,
+)
+from dtcc.rl.qlearning import LeafTables, QParams, epsilon_at, greedy, select, update
+
+__all__ = [
+    "INVALID_FITNESS",
+    "EarlyStopping",
+    "Evaluator",
+    "LeafTables",
+    "Policy",
+    "QParams",
+    "TestResult",
+    "TrainResult",
+    "clear_cache",
+    "closure_source",
+    "compile_tree",
+    "episode_seeds",
+    "epsilon_at",
+    "evaluate_greedy",
+    "generator",
+    "greedy",
+    "resolve_leaves",
+    "seed_sequence",
+    "select",
+    "train",
+    "update",
+]

@@ -1,0 +1,141 @@
+"""``dtcc evolve``: run a search from a TOML config, or from a grammar and an env id."""
+
+from __future__ import annotations
+
+import shlex
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+import typer
+from rich.console import Console
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+from rich.table import Table
+
+from dtcc.config import GrammarConfig, RunConfig, TaskConfig
+from dtcc.config import load as load_config
+from dtcc.errors import ConfigError
+from dtcc.evolve import Best, LogRow, Reporter, evolve
+from dtcc.finish import finish
+from dtcc.workspace import RunDir, grammar_for, task_for
+
+__all__ = ["RichReporter", "register", "resolve_config"]
+
+
+class RichReporter(Reporter):
+    """A live progress bar: generation, best, mean, valid share, evaluations/s, ETA."""
+
+    def __init__(self, console: Console) -> None:
+        self.console = console
+        self.progress = Progress(
+            TextColumn("[bold]gen {task.fields[gen]}"), BarColumn(),
+            TextColumn("best {task.fields[best]}  mean {task.fields[mean]}  "
+                       "valid {task.fields[valid]}  {task.fields[rate]} eval/s"),
+            TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(),
+            console=console, transient=False)
+        self._task: Any = None
+        self._per_gen = 1
+        self._tick = time.monotonic()
+        self._count = 0
+
+    def start(self, total: int, done: int, population: int) -> None:
+        """Open the bar in units of evaluations, so ETA moves within a generation."""
+        self._per_gen = population
+        self.progress.start()
+        self._task = self.progress.add_task(
+            "evolve", total=total * population, completed=done * population,
+            gen=f"{done}/{total - 1}", best="—", mean="—", valid="—", rate="—")
+
+    def evaluated(self, count: int) -> None:
+        """Advance by finished evaluations."""
+        self._count += count
+        self.progress.advance(self._task, count)
+
+    def generation(self, row: LogRow, best: Best | None) -> None:
+        """Show the generation's figures."""
+        now = time.monotonic()
+        rate = self._count / max(now - self._tick, 1e-9)
+        self._tick, self._count = now, 0
+        total = int(self.progress.tasks[0].total or 0) // self._per_gen
+        self.progress.update(self._task, gen=f"{row.generation}/{total - 1}",
+                             best=f"{row.best:.2f}", mean=f"{row.mean:.2f}",
+                             valid=f"{row.valid_share:.0%}", rate=f"{rate:.1f}")
+
+    def stop(self) -> None:
+        """Close the bar."""
+        self.progress.stop()
+
+
+def resolve_config(config: Path | None, grammar: str | None, env: str | None,
+                   overrides: dict[str, Any]) -> RunConfig:
+    """The config file (or defaults for --grammar/--env) with command-line overrides."""
+    if config is None and (grammar is None or env is None):
+        raise ConfigError("dtcc evolve", "give a CONFIG.toml, or both --grammar and --env")
+    base = load_config(config) if config is not None else RunConfig(base_dir=str(Path.cwd()))
+    if grammar is not None:
+        base = replace(base, grammar=GrammarConfig(grammar, base.grammar.max_wraps),
+                       base_dir=str(Path.cwd()) if config is None else base.base_dir)
+    if env is not None:
+        base = replace(base, task=TaskConfig(env, base.task.features))
+    run = {k: v for k, v in overrides.items() if v is not None and k != "population"}
+    if run:
+        base = replace(base, run=replace(base.run, **run))
+    if overrides.get("population") is not None:
+        base = replace(base, ge=replace(base.ge, n_p=overrides["population"]))
+    if config is None and "out" not in run:
+        stem = Path(grammar or "run").stem
+        base = replace(base, run=replace(base.run, out=f"runs/{stem}-s{base.run.seed}"))
+    return base
+
+
+def _summary(console: Console, run_dir: RunDir, finished: Any) -> None:
+    m = finished.policy.metrics
+    table = Table(title="best policy", show_header=False)
+    for key in ("train_mean", "test_mean", "test_std", "solved_share", "complexity_M",
+                "splits", "depth"):
+        value = m.get(key)
+        table.add_row(key, f"{value:.4g}" if isinstance(value, float) else str(value))
+    console.print(table)
+    console.print(f"rules: {finished.policy.provenance['phenotype']}")
+    console.print(f"wrote {run_dir.path}/ (config.toml, log.csv, checkpoint.json, "
+                  "best.policy.json, fitness.png)")
+
+
+def _evolve(
+    config: Path | None = typer.Argument(None, help="Experiment TOML (see examples/)."),
+    grammar: str | None = typer.Option(None, "--grammar", help="BNF grammar file."),
+    env: str | None = typer.Option(None, "--env", help="Gymnasium id, e.g. CartPole-v1."),
+    out: str | None = typer.Option(None, "--out", help="Run directory."),
+    seed: int | None = typer.Option(None, "--seed", help="Root seed."),
+    workers: int | None = typer.Option(None, "--workers", help="Worker processes."),
+    generations: int | None = typer.Option(None, "--generations", help="n_g."),
+    population: int | None = typer.Option(None, "--population", help="n_p."),
+    resume: bool = typer.Option(False, "--resume", help="Continue the run in --out."),
+    quiet: bool = typer.Option(False, "--quiet", help="No progress display."),
+) -> None:
+    """Evolve a decision-tree policy (GE + Q-learning leaves)."""
+    cfg = resolve_config(config, grammar, env, {"out": out, "seed": seed, "workers": workers,
+                                                "generations": generations,
+                                                "population": population})
+    console = Console(stderr=True, quiet=quiet)
+    run_dir = RunDir(cfg.run.out)
+    task = task_for(cfg)
+    grammar_obj = grammar_for(cfg, task)
+    outcome = evolve(cfg, run_dir, resume=resume, reporter=RichReporter(console))
+    if not outcome.finished:
+        console.print(f"stopped after generation {outcome.rows[-1].generation if outcome.rows else '—'}; "
+                      f"continue with: dtcc evolve ... --out {run_dir.path} --resume")
+        raise typer.Exit(130)
+    if outcome.best is None:
+        raise ConfigError(str(run_dir.path), "no valid individual was found; the genotype "
+                          "may be too short for the grammar")
+    command = "dtcc " + shlex.join(sys.argv[1:])
+    finished = finish(cfg, run_dir, task, grammar_obj, outcome.best, outcome.rows, command)
+    _summary(Console(quiet=quiet), run_dir, finished)
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``evolve`` to the CLI."""
+    app.command("evolve")(_evolve)

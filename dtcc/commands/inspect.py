@@ -1,0 +1,92 @@
+"""``dtcc inspect``: show a tree and its interpretability figures before anyone deploys it.
+
+``dtcc inspect --expr "if x[0] < 0.5 then action(0) else action(1)"`` reads policy DSL text;
+``dtcc inspect POLICY`` reads a ``*.policy.json`` artefact (and names the inputs as the task
+does). ``--json`` prints one object, ``complexity_M, depth, splits, leaves, inputs_used``, for
+scripts; otherwise a rich tree and a table. Errors are ``DtccError``s that ``dtcc.cli.main``
+prints as one line.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.table import Table
+from rich.text import Text
+from rich.tree import Tree as RichTree
+
+from dtcc.errors import DtccError
+from dtcc.ir.nodes import Leaf, Split, Tree
+from dtcc.ir.parse import parse
+from dtcc.ir.text import compare_to_text, output_text
+from dtcc.metrics import summary
+
+__all__ = ["register"]
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``inspect`` command to the ``dtcc`` application."""
+    app.command("inspect", help="Show a policy tree and its complexity M.")(inspect)
+
+
+def inspect(
+    policy: Annotated[Path | None, typer.Argument(help="A *.policy.json file.")] = None,
+    expr: Annotated[str | None, typer.Option("--expr", help="Policy DSL text.")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
+) -> None:
+    """Show a policy tree and its complexity M."""
+    tree, names = _load(policy, expr)
+    figures = summary(tree)
+    if as_json:
+        typer.echo(json.dumps(figures))
+        return
+    console = Console()
+    console.print(_render(tree, names))
+    table = Table(title="metrics")
+    table.add_column("metric")
+    table.add_column("value", justify="right")
+    for key, value in figures.items():
+        shown = ", ".join(_name(i, names) for i in value) if isinstance(value, list) else value
+        table.add_row(key, Text(str(shown)))
+    console.print(table)
+
+
+def _load(policy: Path | None, expr: str | None) -> tuple[Tree, Sequence[str] | None]:
+    """The tree to show and the input names to show it with."""
+    if (policy is None) == (expr is None):
+        raise DtccError("inspect", "give either a POLICY file or --expr TEXT")
+    if expr is not None:
+        return parse(expr), None
+    try:
+        from dtcc.policy import load
+    except ImportError as exc:  # the policy layer is optional while it is being built
+        raise DtccError("inspect", f"policy files are not supported here ({exc})") from None
+    loaded = load(str(policy))
+    return loaded.program.tree, tuple(spec.name for spec in loaded.program.inputs)
+
+
+def _name(index: int, names: Sequence[str] | None) -> str:
+    return names[index] if names is not None and index < len(names) else f"x[{index}]"
+
+
+def _render(tree: Tree, names: Sequence[str] | None) -> RichTree:
+    """The tree as nested rich nodes: ``if <test>`` with ``then``/``else`` children."""
+    root = RichTree(Text("policy", style="bold"))
+    stack: list[tuple[Tree, RichTree, str]] = [(tree, root, "")]
+    while stack:
+        node, parent, prefix = stack.pop()
+        match node:
+            case Leaf(id=leaf_id, output=output):
+                parent.add(Text(f"{prefix}{output_text(output)}  (leaf {leaf_id})"))
+            case Split(test=test, then=then, other=other):
+                branch = parent.add(Text(f"{prefix}if {compare_to_text(test, names)}"))
+                stack.append((other, branch, "else: "))
+                stack.append((then, branch, "then: "))
+            case _:
+                raise TypeError(f"not a tree node: {type(node).__name__}")
+    return root

@@ -1,0 +1,267 @@
+"""What every target needs before it prints anything: a checked program and the layout.
+
+Emitters never see a ``Learned()`` leaf: ``resolve`` replaces each by the action the
+policy's leaf table recorded, or refuses the policy. Nested if/else layout is computed here
+once, iteratively (evolved trees can nest deeply), with the target supplying only the
+spelling of a header, an ``else`` and a leaf.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from functools import lru_cache
+from typing import Any
+
+import jinja2
+
+from dtcc import __version__
+from dtcc.emit.printers import print_expr
+from dtcc.errors import DtccError
+from dtcc.ir.nodes import (
+    Action,
+    BinOp,
+    Compare,
+    Const,
+    Leaf,
+    Learned,
+    Output,
+    Slot,
+    Split,
+    Tree,
+    Var,
+)
+from dtcc.ir.program import InputSpec, Program
+from dtcc.ir.typecheck import typecheck
+from dtcc.metrics import complexity, depth, leaves, splits
+from dtcc.policy import Policy
+from dtcc.resources import templates_dir
+
+__all__ = ["DASH", "Syntax", "action_names", "environment", "metric_rows", "minmax_text", "nest",
+           "resolve", "version"]
+
+DASH = "—"
+
+
+def version() -> str:
+    """The dtcc version stamped into generated files."""
+    return __version__
+
+
+def _load_template(name: str) -> str:
+    path = templates_dir()
+    for part in name.split("/"):
+        path = path / part
+    if not path.is_file():
+        raise jinja2.TemplateNotFound(name)
+    return path.read_text(encoding="utf-8")
+
+
+@lru_cache(maxsize=1)
+def environment() -> jinja2.Environment:
+    """The one Jinja environment: strict, no escaping, whitespace exactly as written.
+
+    A ``FunctionLoader`` over the ``Traversable`` keeps templates loadable from a wheel.
+    """
+    return jinja2.Environment(
+        loader=jinja2.FunctionLoader(_load_template), undefined=jinja2.StrictUndefined,
+        trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True, autoescape=False,
+    )
+
+
+def _resolve_leaf(leaf: Leaf, policy: Policy) -> Output:
+    if not isinstance(leaf.output, Learned):
+        return leaf.output
+    stats = policy.leaves.get(leaf.id)
+    if stats is None or stats.action is None:
+        raise DtccError(f"leaves.{leaf.id}", "leaf is unresolved (Learned) and the policy's "
+                                             "leaf table gives no action for it")
+    k = stats.action
+    if policy.program.outputs.kind == "continuous":
+        return Slot(k)
+    return Action(k)
+
+
+def resolve(policy: Policy) -> Program:
+    """The policy's program with every ``Learned()`` leaf replaced by its recorded action.
+
+    Raises:
+        DtccError: a learned leaf has no recorded action, the result does not type-check, or
+            the feature stage cannot be emitted (unknown kind, infinite or empty bounds).
+    """
+    program = policy.program
+    stack: list[Tree] = [program.tree]
+    resolved: dict[int, Output] = {}
+    while stack:
+        node = stack.pop()
+        match node:
+            case Leaf():
+                resolved[node.id] = _resolve_leaf(node, policy)
+            case Split(then=then, other=other):
+                stack.extend((other, then))
+            case _:
+                raise TypeError(f"not a tree node: {type(node).__name__}")
+    tree = _replace_leaves(program.tree, resolved)
+    typecheck(tree, program.signature)
+    _check_features(program)
+    return replace(program, tree=tree)
+
+
+def _replace_leaves(tree: Tree, outputs: dict[int, Output]) -> Tree:
+    # Post-order rebuild with an explicit stack: (node, children done?).
+    done: list[Tree] = []
+    stack: list[tuple[Tree, bool]] = [(tree, False)]
+    while stack:
+        node, expanded = stack.pop()
+        match node:
+            case Leaf(id=leaf_id):
+                done.append(Leaf(leaf_id, outputs[leaf_id]))
+            case Split(test=test) if expanded:
+                other, then = done.pop(), done.pop()
+                done.append(Split(test, then, other))
+            case Split(then=then, other=other):
+                stack.extend(((node, True), (other, False), (then, False)))
+            case _:
+                raise TypeError(f"not a tree node: {type(node).__name__}")
+    return done[0]
+
+
+def _check_features(program: Program) -> None:
+    kind = program.features.kind
+    if kind == "identity":
+        return
+    if kind != "minmax":
+        raise DtccError("task.features", f"the feature stage {kind!r} cannot be emitted yet")
+    for spec in program.inputs:
+        if not (math.isfinite(spec.low) and math.isfinite(spec.high) and spec.low < spec.high):
+            raise DtccError(f"task.inputs.{spec.name}",
+                            "min-max scaling needs finite bounds with low < high")
+
+
+def action_names(program: Program) -> list[str]:
+    """Names of the discrete actions or class labels (``action k`` where the task has none)."""
+    names = list(program.outputs.names)
+    used = [leaf.output.k for leaf in _leaves(program.tree) if isinstance(leaf.output, Action)]
+    count = max([len(names), *(k + 1 for k in used)])
+    return names + [f"action {k}" for k in range(len(names), count)]
+
+
+def _leaves(tree: Tree) -> list[Leaf]:
+    from dtcc.ir.walk import leaves as walk_leaves
+
+    return walk_leaves(tree)
+
+
+def describe_input(spec: InputSpec) -> str:
+    """``label [unit]`` for comments, falling back to the name when there is no label."""
+    text = spec.label or spec.name
+    return f"{text} [{spec.unit}]" if spec.unit else text
+
+
+def _number(value: Any, digits: int = 4) -> str:
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        return f"{value:.{digits}g}" if math.isfinite(value) else str(value)
+    return str(value)
+
+
+def metric_rows(policy: Policy, program: Program) -> list[tuple[str, str]]:
+    """(label, value) pairs of the scores and structure; missing scores show as a dash.
+
+    Structure is recomputed from the emitted tree, so it always describes what is shown.
+    """
+    m = policy.metrics
+
+    def get(key: str) -> str:
+        value = m.get(key)
+        return DASH if value is None else _number(value)
+
+    if m.get("test_mean") is None:
+        test = DASH
+    else:
+        std = m.get("test_std")
+        test = f"{_number(m['test_mean'])} ± {DASH if std is None else _number(std)}"
+    share = m.get("solved_share")
+    tree = program.tree
+    return [
+        ("test mean ± std", test),
+        ("test episodes", get("test_episodes")),
+        ("solved share", DASH if share is None else f"{_number(100.0 * float(share))} %"),
+        ("solved", get("solved")),
+        ("train mean", get("train_mean")),
+        ("complexity M", _number(complexity(tree))),
+        ("splits", str(splits(tree))),
+        ("depth", str(depth(tree))),
+        ("leaves", str(leaves(tree))),
+    ]
+
+
+def minmax_text(spec: InputSpec, raw: str) -> str:
+    """The min-max stage for one input, ``(raw - low) / span``, in Python and C alike.
+
+    ``span = high - low`` is folded here; it is the same double the reference computes, and
+    ``resolve`` guaranteed it is finite and positive, so the division never traps.
+    """
+    expr = BinOp("/", BinOp("-", Var(0), Const(spec.low)), Const(spec.high - spec.low))
+    return print_expr(expr, lambda _: raw)
+
+
+@dataclass(frozen=True)
+class Syntax:
+    """How a language spells nested if/else; ``{c}`` in a header is the condition."""
+
+    if_: str
+    elif_: str
+    else_: str
+    close: str | None
+    indent: str = "    "
+
+
+PYTHON_SYNTAX = Syntax("if {c}:", "elif {c}:", "else:", None)
+C_SYNTAX = Syntax("if ({c}) {{", "}} else if ({c}) {{", "}} else {{", "}")
+
+
+def nest(tree: Tree, syntax: Syntax, cond: Callable[[Compare], str],
+         leaf: Callable[[Leaf], list[str]], level: int = 1) -> list[str]:
+    """The tree as nested if/else lines, ``else if`` chains kept flat, iteratively.
+
+    Args:
+        tree: The (resolved) tree.
+        syntax: The language's spelling.
+        cond: Prints a split's test.
+        leaf: Prints a leaf's statements (without indentation).
+        level: Indentation level of the outermost statement.
+    """
+    lines: list[str] = []
+    # Items: a finished line, or (node, level, keyword) with keyword "if"/"elif"/"" (a leaf
+    # or a tree that starts a statement).
+    stack: list[str | tuple[Tree, int, str]] = [(tree, level, "if")]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, str):
+            lines.append(item)
+            continue
+        node, depth_, keyword = item
+        pad = syntax.indent * depth_
+        match node:
+            case Leaf():
+                lines.extend(pad + text for text in leaf(node))
+            case Split(test=test, then=then, other=other):
+                header = syntax.elif_ if keyword == "elif" else syntax.if_
+                lines.append(pad + header.format(c=cond(test)))
+                rest: list[str | tuple[Tree, int, str]] = []
+                if isinstance(other, Split):
+                    rest.append((other, depth_, "elif"))
+                else:
+                    rest.append(pad + syntax.else_.format())
+                    rest.append((other, depth_ + 1, ""))
+                    if syntax.close is not None:
+                        rest.append(pad + syntax.close)
+                stack.extend(reversed([(then, depth_ + 1, ""), *rest]))
+            case _:
+                raise TypeError(f"not a tree node: {type(node).__name__}")
+    return lines

@@ -1,0 +1,157 @@
+"""Emit the rule sheet a reviewer signs off: scores, inputs, rules in words, a flowchart.
+
+One rule per leaf, read from the root: ``IF … AND … THEN …`` with each else-path test
+spelled as the opposite comparison (footnoted: NaN takes the else branch, which the words
+cannot say), the leaf's coverage and visits when known, a Mermaid flowchart of the same
+tree, and the provenance that lets anyone reproduce it.
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Any, Final
+
+from dtcc.emit.common import DASH, action_names, environment, metric_rows, version
+from dtcc.emit.printers import format_float
+from dtcc.emit.prose import Phrase, describe, number, symbols
+from dtcc.ir.nodes import Action, Compare, Leaf, Output, Slot, Split, Tree, Value
+from dtcc.ir.program import Program
+from dtcc.ir.walk import splits
+from dtcc.policy import LeafStats, Policy
+
+__all__ = ["emit_markdown", "md", "mermaid_label"]
+
+_MD_SPECIAL: Final = re.compile(r"([\\`*_\[\]<>|#])")
+_MERMAID: Final = {'"': "#quot;", "#": "#35;", "<": "#lt;", ">": "#gt;", "&": "#amp;"}
+
+
+def md(text: str) -> str:
+    """User text (labels, units, names) escaped so Markdown shows it literally, on one line."""
+    return _MD_SPECIAL.sub(r"\\\1", " ".join(text.split()))
+
+
+def mermaid_label(text: str) -> str:
+    """Text for a quoted Mermaid node label: entity codes for quotes, brackets, ``#``, ``&``."""
+    return "".join(_MERMAID.get(c, c) for c in " ".join(text.split()))
+
+
+def _code(text: str) -> str:
+    """An inline code span that survives backticks inside ``text``."""
+    fence = "`" * (max((len(m) for m in re.findall(r"`+", text)), default=0) + 1)
+    pad = " " if text.startswith("`") or text.endswith("`") else ""
+    return f"{fence}{pad}{text}{pad}{fence}"
+
+
+def _output_words(output: Output, program: Program, esc: Any) -> str:
+    match output:
+        case Action(k=k):
+            return str(esc(action_names(program)[k]))
+        case Slot(k=k):
+            units = program.outputs.units
+            parts = [number(v) + (f" {esc(units[j])}" if j < len(units) and units[j] else "")
+                     for j, v in enumerate(program.outputs.table[k])]
+            return f"output ({', '.join(parts)}) (slot {k})"
+        case Value(v=v):
+            return f"value {number(v)}"
+        case _:
+            raise TypeError(f"not a resolved leaf output: {type(output).__name__}")
+
+
+def _stats(stats: LeafStats | None) -> str:
+    if stats is None:
+        return ""
+    parts = []
+    if stats.coverage is not None:
+        parts.append(f"covers {number(100.0 * stats.coverage)} % of visited states")
+    if stats.visits:
+        parts.append(f"{sum(stats.visits):,} visits".replace(",", " "))
+    return f" — {', '.join(parts)}" if parts else ""
+
+
+def _rules(policy: Policy, program: Program, phrases: dict[Compare, Phrase]) -> list[str]:
+    """One line per leaf in pre-order, iteratively (deep trees)."""
+    lines: list[str] = []
+    stack: list[tuple[Tree, list[str], bool]] = [(program.tree, [], False)]
+    while stack:
+        node, path, footnote = stack.pop()
+        match node:
+            case Leaf(id=leaf_id, output=output):
+                cond = "IF " + " AND ".join(path) if path else "ALWAYS"
+                mark = "[^nan]" if footnote else ""
+                then = _output_words(output, program, md)
+                stats = _stats(policy.leaves.get(leaf_id))
+                lines.append(f"{len(lines) + 1}. {cond} THEN **{then}**{mark} (leaf {leaf_id})"
+                             f"{stats}")
+            case Split(then=then, other=other):
+                phrase = phrases[node.test]
+                stack.append((other, [*path, phrase.no], footnote or not phrase.exact_else))
+                stack.append((then, [*path, phrase.yes], footnote))
+            case _:
+                raise TypeError(f"not a tree node: {type(node).__name__}")
+    return lines
+
+
+def _mermaid(program: Program) -> list[str]:
+    """``flowchart TD`` lines: decisions as rhombi, leaves as boxes, yes/no edges."""
+    lines: list[str] = []
+    counter = 0
+    stack: list[tuple[Tree, str]] = [(program.tree, "n0")]
+    while stack:
+        node, node_id = stack.pop()
+        match node:
+            case Leaf(id=leaf_id, output=output):
+                text = mermaid_label(f"{_output_words(output, program, str)} (leaf {leaf_id})")
+                lines.append(f'    {node_id}["{text}"]')
+            case Split(test=test, then=then, other=other):
+                label = mermaid_label(describe(test, program, str).yes)
+                lines.append(f'    {node_id}{{"{label}"}}')
+                then_id, other_id = f"n{counter + 1}", f"n{counter + 2}"
+                counter += 2
+                lines.append(f"    {node_id} -->|yes| {then_id}")
+                lines.append(f"    {node_id} -->|no| {other_id}")
+                stack.extend(((other, other_id), (then, then_id)))
+            case _:
+                raise TypeError(f"not a tree node: {type(node).__name__}")
+    return lines
+
+
+def _legend(program: Program) -> list[list[str]]:
+    syms = symbols(program.inputs)
+    return [[str(i), _code(s.name), md(s.label) or DASH, md(syms[i]), md(s.unit) or DASH,
+             f"{format_float(s.low)} … {format_float(s.high)}"]
+            for i, s in enumerate(program.inputs)]
+
+
+def _provenance(policy: Policy) -> list[tuple[str, str]]:
+    p = policy.provenance
+
+    def code(key: str) -> str:
+        value = p.get(key)
+        if value is None or value == "":
+            return DASH
+        if isinstance(value, list | tuple):
+            return ", ".join(_code(str(v)) for v in value) if value else "none"
+        return _code(str(value))
+
+    return [("grammar", code("grammar")), ("grammar sha256", code("grammar_sha256")),
+            ("seed", code("seed")), ("generation", code("generation")),
+            ("passes", code("passes")), ("command", code("command")),
+            ("evolved with dtcc", code("dtcc_version")), ("rule sheet by dtcc", _code(version()))]
+
+
+def emit_markdown(policy: Policy, program: Program, name: str) -> dict[str, str]:
+    """Render the rule sheet of ``program`` (resolved, from ``policy``) as ``{name}.md``."""
+    phrases = {split.test: describe(split.test, program, md) for split in splits(program.tree)}
+    context = {
+        "title": md(program.task_id or "decision-tree policy"),
+        "kind": program.outputs.kind, "features": program.features.kind,
+        "name": md(name),
+        "metrics": [(label, value) for label, value in metric_rows(policy, program)],
+        "legend": _legend(program),
+        "rules": _rules(policy, program, phrases),
+        "footnote": any(not p.exact_else for p in phrases.values()),
+        "mermaid": _mermaid(program),
+        "provenance": _provenance(policy),
+    }
+    text = environment().get_template("markdown/rulesheet.md.j2").render(**context)
+    return {f"{name}.md": text}

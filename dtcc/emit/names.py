@@ -1,0 +1,120 @@
+"""Identifiers and literal text that reach generated code, checked and escaped per language.
+
+A policy file names its inputs and the user names the artefact; both end up as identifiers
+in Python and C. A name that is a keyword, a builtin the module relies on, or a name the
+generated code already uses would make the artefact fail to compile or, worse, silently
+mean something else, so it is refused here with one clear line before anything is rendered.
+"""
+
+from __future__ import annotations
+
+import keyword
+import re
+from collections.abc import Iterable
+from typing import Final
+
+from dtcc.errors import DtccError
+
+__all__ = [
+    "C_RESERVED",
+    "PYTHON_RESERVED",
+    "Namer",
+    "c_comment",
+    "c_string",
+    "check_identifier",
+    "one_line",
+]
+
+IDENTIFIER: Final = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+
+# Builtins and module-level names the generated Python uses; a local of the same name
+# would shadow them inside ``act``.
+PYTHON_RESERVED: Final = frozenset(keyword.kwlist) | frozenset(keyword.softkwlist) | {
+    "ACTIONS", "INPUTS", "act", "main", "observation", "math", "sys", "argparse",
+    "abs", "float", "int", "len", "str", "tuple", "print", "ValueError", "SystemExit",
+    "Sequence", "_div", "_min", "_max", "__name__", "__file__", "__doc__",
+}
+
+C99_KEYWORDS: Final = frozenset({
+    "auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else",
+    "enum", "extern", "float", "for", "goto", "if", "inline", "int", "long", "register",
+    "restrict", "return", "short", "signed", "sizeof", "static", "struct", "switch",
+    "typedef", "union", "unsigned", "void", "volatile", "while", "_Bool", "_Complex",
+    "_Imaginary",
+})
+
+# Names the generated C uses or that <math.h> may define as macros, plus C++ keywords a
+# header included from C++ must not use.
+C_RESERVED: Final = C99_KEYWORDS | {
+    "obs", "out", "main", "fabs", "dtcc_min", "dtcc_max", "NULL", "EOF", "errno",
+    "INFINITY", "NAN", "HUGE_VAL", "HUGE_VALF", "HUGE_VALL", "FP_NAN", "FP_INFINITE",
+    "FP_ZERO", "FP_SUBNORMAL", "FP_NORMAL", "FP_FAST_FMA", "FP_ILOGB0", "FP_ILOGBNAN",
+    "MATH_ERRNO", "MATH_ERREXCEPT", "math_errhandling", "fpclassify", "isfinite", "isinf",
+    "isnan", "isnormal", "signbit", "isgreater", "isgreaterequal", "isless", "islessequal",
+    "islessgreater", "isunordered", "bool", "true", "false", "class", "namespace",
+    "template", "typename", "new", "delete", "this", "operator", "private", "public",
+    "protected", "virtual", "friend", "using", "try", "catch", "throw", "explicit",
+    "mutable", "export", "asm", "wchar_t",
+}
+
+
+def check_identifier(name: str, what: str, reserved: frozenset[str], language: str) -> str:
+    """Return ``name`` if it can be an identifier in ``language``; raise ``DtccError`` if not.
+
+    C reserves every file-scope name that starts with an underscore, so C refuses those too.
+    """
+    if not IDENTIFIER.match(name):
+        raise DtccError(what, f"{name!r} is not an identifier ([A-Za-z_][A-Za-z0-9_]*)")
+    if name in reserved:
+        raise DtccError(what, f"{name!r} is a keyword or reserved name in generated {language}")
+    if language == "C" and name.startswith("_"):
+        raise DtccError(what, f"{name!r}: names starting with '_' are reserved in C")
+    if language == "Python" and name.startswith("__"):
+        raise DtccError(what, f"{name!r}: dunder names are reserved in generated Python")
+    return name
+
+
+class Namer:
+    """Hands out distinct local identifiers that avoid reserved and already-taken names."""
+
+    def __init__(self, taken: Iterable[str]) -> None:
+        self._taken = set(taken)
+
+    def fresh(self, base: str) -> str:
+        """``base`` if free, else ``base_2``, ``base_3``, …; the result is taken from now on."""
+        candidate, n = base, 1
+        while candidate in self._taken:
+            n += 1
+            candidate = f"{base}_{n}"
+        self._taken.add(candidate)
+        return candidate
+
+
+def one_line(text: str) -> str:
+    """Collapse whitespace and control characters so user text fits on one comment line."""
+    return " ".join("".join(c if c.isprintable() else " " for c in text).split())
+
+
+def c_comment(text: str) -> str:
+    """Text safe inside a C block comment (no ``*/``, no line breaks, no trigraph ``??``)."""
+    return one_line(text).replace("*/", "* /").replace("/*", "/ *").replace("??", "? ?")
+
+
+def c_string(text: str) -> str:
+    r"""A C99 string literal with the same UTF-8 bytes; non-ASCII as 3-digit octal escapes.
+
+    Octal escapes stop after three digits, unlike ``\x`` escapes, which would swallow a
+    following hex digit.
+    """
+    parts: list[str] = []
+    for byte in text.encode("utf-8"):
+        char = chr(byte)
+        if char in '"\\':
+            parts.append("\\" + char)
+        elif char == "?":
+            parts.append("\\?")
+        elif 0x20 <= byte < 0x7F:
+            parts.append(char)
+        else:
+            parts.append(f"\\{byte:03o}")
+    return '"' + "".join(parts) + '"'

@@ -1,0 +1,270 @@
+"""The evolve loop (thesis Algorithm 1): GE proposes genotypes, workers train their trees.
+
+Data flows one way: genotype → grammar mapping → phenotype text → typed IR tree → worker
+(Q-learning episodes) → fitness → GE. The loop owns the run directory: every generation
+ends with an atomic checkpoint, so a run killed at any moment resumes exactly where the
+last checkpoint left it, and — because every random draw comes from a ``SeedSequence``
+keyed by (seed, generation, individual) — ends identical to an uninterrupted run, with any
+number of workers.
+"""
+
+from __future__ import annotations
+
+import signal
+import statistics
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import FrameType
+from typing import Any
+
+import numpy as np
+
+from dtcc.config import RunConfig
+from dtcc.errors import DtccError
+from dtcc.ge import GrammaticalEvolution
+from dtcc.grammar import Grammar
+from dtcc.ir import parse
+from dtcc.ir.nodes import Tree
+from dtcc.parallel import make_executor, map_jobs
+from dtcc.rl import INVALID_FITNESS, EarlyStopping, Evaluator, TrainResult
+from dtcc.tasks import TaskSpec
+from dtcc.workspace import Checkpoint, RunDir, grammar_for, task_for
+
+__all__ = ["Best", "Evaluation", "Job", "LogRow", "Reporter", "RunOutcome", "evolve"]
+
+# SeedSequence spawn keys: (0, g) drives GE in generation g; (1, g, i) individual i's
+# training; (2,) the final test.
+_GE, _INDIVIDUAL = 0, 1
+
+
+@dataclass(frozen=True, slots=True)
+class Job:
+    """One fitness evaluation: a tree (None for an invalid genotype) and its seed."""
+
+    tree: Tree | None
+    seed: np.random.SeedSequence
+
+
+@dataclass(frozen=True, slots=True)
+class Evaluation:
+    """A worker's answer: fitness, the learned leaf tables and the steps it cost."""
+
+    fitness: float
+    q: tuple[tuple[float, ...], ...] = ()
+    visits: tuple[tuple[int, ...], ...] = ()
+    steps: int = 0
+
+
+class FitnessWorker:
+    """What each worker process holds: one environment, reused for every job."""
+
+    def __init__(self, config: RunConfig) -> None:
+        task = task_for(config)
+        early = EarlyStopping(config.fitness.early_stopping) if config.fitness.early_stopping else None
+        from dtcc.ir.program import Features
+
+        self._evaluator = Evaluator(task, config.qlearning, config.fitness.episodes, early,
+                                    Features(config.task.features))
+
+    def close(self) -> None:
+        """Release the environment."""
+        self._evaluator.close()
+
+    def __call__(self, job: Job) -> Evaluation:
+        """Train the job's tree and report its fitness (−1000 for an invalid genotype)."""
+        if job.tree is None:
+            return Evaluation(INVALID_FITNESS)
+        result: TrainResult = self._evaluator.train(job.tree, job.seed)
+        return Evaluation(result.fitness, result.q, result.visits, result.steps)
+
+
+@dataclass(frozen=True, slots=True)
+class LogRow:
+    """One line of ``log.csv``."""
+
+    generation: int
+    best: float
+    mean: float
+    median: float
+    valid_share: float
+    evaluations: int
+    env_steps: int
+    seconds: float
+
+    def as_list(self) -> list[Any]:
+        """Values in column order."""
+        return [self.generation, self.best, self.mean, self.median, self.valid_share,
+                self.evaluations, self.env_steps, round(self.seconds, 3)]
+
+
+LOG_COLUMNS = ("generation", "best", "mean", "median", "valid_share", "evaluations",
+               "env_steps", "seconds")
+
+
+@dataclass(frozen=True)
+class Best:
+    """The best individual seen so far, with what its leaves learned."""
+
+    fitness: float
+    genotype: list[int]
+    phenotype: str
+    generation: int
+    q: tuple[tuple[float, ...], ...] = ()
+    visits: tuple[tuple[int, ...], ...] = ()
+
+    def to_json(self) -> dict[str, Any]:
+        """Plain JSON for the checkpoint."""
+        return {"fitness": self.fitness, "genotype": self.genotype, "phenotype": self.phenotype,
+                "generation": self.generation, "q": [list(r) for r in self.q],
+                "visits": [list(r) for r in self.visits]}
+
+    @staticmethod
+    def from_json(data: dict[str, Any]) -> Best:
+        """Inverse of ``to_json`` (the checkpoint reader validates the shape first)."""
+        return Best(float(data["fitness"]), [int(c) for c in data["genotype"]],
+                    str(data["phenotype"]), int(data["generation"]),
+                    tuple(tuple(float(v) for v in r) for r in data["q"]),
+                    tuple(tuple(int(v) for v in r) for r in data["visits"]))
+
+
+class Reporter:
+    """Progress callbacks; the CLI draws them with rich, tests leave them silent."""
+
+    def start(self, total: int, done: int, population: int) -> None:
+        """Called once: generations to run in all, already done, individuals each."""
+
+    def evaluated(self, count: int) -> None:
+        """Called as evaluations of the current generation finish."""
+
+    def generation(self, row: LogRow, best: Best | None) -> None:
+        """Called after each generation's checkpoint is written."""
+
+    def stop(self) -> None:
+        """Called when the loop ends, normally or not."""
+
+
+@dataclass
+class RunOutcome:
+    """How the search ended: the run directory, the best individual, and whether it finished."""
+
+    run_dir: RunDir
+    best: Best | None
+    finished: bool
+    rows: list[LogRow] = field(default_factory=list)
+
+
+class _StopFlag:
+    """First Ctrl-C: finish this generation and its checkpoint; second: stop now."""
+
+    def __init__(self) -> None:
+        self.requested = False
+        self._previous: Any = None
+
+    def _handle(self, signum: int, frame: FrameType | None) -> None:
+        if self.requested:
+            raise KeyboardInterrupt
+        self.requested = True
+
+    def __enter__(self) -> _StopFlag:
+        try:
+            self._previous = signal.signal(signal.SIGINT, self._handle)
+        except ValueError:  # not the main thread: no signal handling
+            self._previous = None
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self._previous is not None:
+            signal.signal(signal.SIGINT, self._previous)
+
+
+class _Mapper:
+    """Genotype → tree, with phenotype caching (populations repeat phenotypes a lot)."""
+
+    def __init__(self, grammar: Grammar, task: TaskSpec, max_wraps: int) -> None:
+        self.grammar, self.task, self.max_wraps = grammar, task, max_wraps
+        self._cache: dict[str, Tree] = {}
+
+    def __call__(self, genotype: np.ndarray[Any, Any]) -> tuple[str, Tree] | None:
+        mapping = self.grammar.map(genotype, max_wraps=self.max_wraps)
+        if mapping is None:
+            return None
+        text = mapping.phenotype
+        tree = self._cache.get(text)
+        if tree is None:
+            try:
+                tree = parse(text, self.task.signature)
+            except DtccError as exc:
+                raise DtccError(f"grammar {self.grammar.path}",
+                                f"produced a phenotype the policy DSL rejects: {exc}") from exc
+            if len(self._cache) > 50_000:
+                self._cache.clear()
+            self._cache[text] = tree
+        return text, tree
+
+
+def _row(generation: int, fitness: list[float], results: list[Evaluation],
+         seconds: float) -> LogRow:
+    valid = [f for f in fitness if f > INVALID_FITNESS]
+    told = [r for r in results if r.fitness > INVALID_FITNESS]
+    return LogRow(
+        generation=generation, best=max(fitness),
+        mean=statistics.fmean(valid) if valid else INVALID_FITNESS,
+        median=statistics.median(valid) if valid else INVALID_FITNESS,
+        valid_share=len(told) / len(results) if results else 0.0,
+        evaluations=len(results), env_steps=sum(r.steps for r in results), seconds=seconds,
+    )
+
+
+def _generation(ge: GrammaticalEvolution, mapper: _Mapper, executor: Any, config: RunConfig,
+                reporter: Reporter, best: Best | None) -> tuple[list[Evaluation], Best | None]:
+    """Ask, map, evaluate, tell; returns the evaluations and the updated best individual."""
+    index, seed = ge.next_rng_index, config.run.seed
+    if ge.awaiting_fitness:
+        genotypes = ge.pending()
+    else:
+        genotypes = ge.ask(np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(_GE, index))))
+    mapped = [mapper(g) for g in genotypes]
+    jobs = [Job(m[1] if m else None, np.random.SeedSequence(seed, spawn_key=(_INDIVIDUAL, index, i)))
+            for i, m in enumerate(mapped)]
+    results: list[Evaluation] = map_jobs(executor, jobs, on_result=reporter.evaluated)
+    ge.tell([r.fitness for r in results])
+    for result, m, genotype in zip(results, mapped, genotypes, strict=True):
+        if m is not None and (best is None or result.fitness > best.fitness):
+            best = Best(result.fitness, [int(c) for c in genotype], m[0], index, result.q,
+                        result.visits)
+    return results, best
+
+
+def evolve(config: RunConfig, run_dir: RunDir, *, resume: bool = False,
+           reporter: Reporter | None = None,
+           clock: Callable[[], float] = time.monotonic) -> RunOutcome:
+    """Run (or resume) the search described by ``config`` into ``run_dir``."""
+    reporter = reporter or Reporter()
+    task = task_for(config)
+    grammar = grammar_for(config, task)
+    mapper = _Mapper(grammar, task, config.grammar.max_wraps)
+    state = run_dir.read_checkpoint(config) if resume else None
+    if state is None:
+        run_dir.start(config)
+    ge = (GrammaticalEvolution.from_state(config.ge, state.ge) if state
+          else GrammaticalEvolution(config.ge))
+    best, rows = (state.best, list(state.rows)) if state else (None, [])
+    elapsed0 = rows[-1].seconds if rows else 0.0
+    started = clock()
+    total = config.run.generations + 1
+    reporter.start(total, ge.next_rng_index if state else 0, config.ge.n_p)
+    try:
+        with _StopFlag() as stop, make_executor(config.run.workers, FitnessWorker,
+                                                (config,)) as executor:
+            while ge.next_rng_index < total and not stop.requested:
+                generation = ge.next_rng_index
+                results, best = _generation(ge, mapper, executor, config, reporter, best)
+                rows.append(_row(generation, ge.fitness.tolist(), results,
+                                 elapsed0 + clock() - started))
+                run_dir.write_checkpoint(Checkpoint(ge.state(), best, tuple(rows)), rows[-1])
+                reporter.generation(rows[-1], best)
+    finally:
+        reporter.stop()
+    return RunOutcome(run_dir, best, ge.next_rng_index >= total, rows)

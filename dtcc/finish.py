@@ -1,0 +1,101 @@
+"""After the search: test the best tree, write its policy file and the run's figure.
+
+The test uses greedy leaves with learning off, on episode seeds from a stream no training
+episode ever drew from (``SeedSequence(seed, spawn_key=(2,))``), as the thesis' 100-episode
+test does.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from dtcc import __version__
+from dtcc.config import RunConfig
+from dtcc.evolve import Best, LogRow
+from dtcc.grammar import Grammar
+from dtcc.ir import parse
+from dtcc.ir.program import Features, Outputs, Program
+from dtcc.ir.walk import depth, leaves, splits
+from dtcc.metrics import complexity
+from dtcc.plots import fitness_plot
+from dtcc.policy import LeafStats, Policy
+from dtcc.rl import Evaluator, TestResult, greedy, resolve_leaves
+from dtcc.tasks import TaskSpec, program_inputs
+from dtcc.workspace import RunDir
+
+__all__ = ["TEST_SPAWN_KEY", "FinishedRun", "best_policy", "finish", "test_policy"]
+
+TEST_SPAWN_KEY = (2,)
+
+
+@dataclass(frozen=True)
+class FinishedRun:
+    """The tested best policy of a run."""
+
+    policy: Policy
+    test: TestResult
+
+
+def test_policy(policy: Policy, task: TaskSpec, episodes: int, seed: int,
+                noise: float = 0.0) -> TestResult:
+    """Greedy test of a policy file's tree on the test seed stream of ``seed``."""
+    with Evaluator(task, None, 1, None, policy.program.features) as evaluator:
+        return evaluator.evaluate(policy.program.tree, None, episodes,
+                                  np.random.SeedSequence(seed, spawn_key=TEST_SPAWN_KEY), noise)
+
+
+def best_policy(config: RunConfig, task: TaskSpec, grammar: Grammar, best: Best,
+                test: TestResult | None, command: str) -> Policy:
+    """The best individual as a ``dtcc.policy/1`` document (leaves resolved to actions)."""
+    features = Features(config.task.features)
+    tree = parse(best.phenotype, task.signature)
+    actions = {i: greedy(list(row)) for i, row in enumerate(best.q)}
+    resolved = resolve_leaves(tree, actions)
+    program = Program(inputs=program_inputs(task, features), tree=resolved,
+                      outputs=Outputs("discrete", task.actions), features=features,
+                      task_id=task.id, task_kind=task.kind)
+    visits = test.leaf_visits if test else {}
+    total = sum(visits.values()) or 1
+    table = {leaf.id: LeafStats(action=int(getattr(leaf.output, "k", 0)),
+                                q=best.q[leaf.id] if leaf.id < len(best.q) else (),
+                                visits=best.visits[leaf.id] if leaf.id < len(best.visits) else (),
+                                coverage=visits.get(leaf.id, 0) / total if test else None)
+             for leaf in leaves(resolved)}
+    return Policy(program=program, leaves=table,
+                  metrics=_metrics(best, resolved, test),
+                  provenance=_provenance(config, grammar, best, command))
+
+
+def _metrics(best: Best, tree: Any, test: TestResult | None) -> dict[str, Any]:
+    data: dict[str, Any] = {"train_mean": best.fitness}
+    if test is not None:
+        data.update(test_mean=test.mean, test_std=test.std, test_episodes=len(test.returns),
+                    solved=test.solved, solved_share=test.solved_share)
+    data.update(complexity_M=complexity(tree), depth=depth(tree), splits=len(splits(tree)),
+                leaves=len(leaves(tree)))
+    return data
+
+
+def _provenance(config: RunConfig, grammar: Grammar, best: Best, command: str) -> dict[str, Any]:
+    return {"dtcc_version": __version__, "grammar": str(grammar.path),
+            "grammar_sha256": grammar.sha256, "phenotype": best.phenotype,
+            "genotype": best.genotype, "seed": config.run.seed, "generation": best.generation,
+            "passes": [], "command": command or " ".join(sys.argv)}
+
+
+def finish(config: RunConfig, run_dir: RunDir, task: TaskSpec, grammar: Grammar, best: Best,
+           rows: list[LogRow], command: str = "") -> FinishedRun:
+    """Test the best tree, save ``best.policy.json`` and ``fitness.png``."""
+    untested = best_policy(config, task, grammar, best, None, command)
+    test = test_policy(untested, task, config.test.episodes, config.run.seed, config.test.noise)
+    policy = best_policy(config, task, grammar, best, test, command)
+    policy.save(run_dir.policy)
+    fitness_plot(run_dir.plot, [r.generation for r in rows], [r.best for r in rows],
+                 [r.mean for r in rows], f"{task.id} — {Path(str(grammar.path)).name}",
+                 threshold=task.solve_threshold)
+    return FinishedRun(policy, test)

@@ -1,0 +1,146 @@
+"""Whole-grammar checks: references, termination, warnings, and the analytic statistics.
+
+These need every rule at once, so they run after parsing; each error names the symbol and
+points at the place in the file where a reader can fix it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping as AbcMapping
+
+import numpy as np
+
+from dtcc.errors import GrammarError
+from dtcc.grammar.model import Grid, GrammarWarning, Listed, Rule
+
+__all__ = ["check_rules", "expected_codons", "min_depths", "reachable", "warnings_for"]
+
+
+def check_rules(rules: tuple[Rule, ...], name: str, text: str) -> dict[str, int]:
+    """Reject undefined references and rules that never terminate; return minimum depths.
+
+    Raises:
+        GrammarError: ``name:line:column: ...`` naming the offending symbol.
+    """
+    if not rules:
+        raise GrammarError(f"{name}:1:1", "no rules: a grammar needs at least one '<name> ::= ...'")
+    table = {rule.name: rule for rule in rules}
+    lines = text.splitlines()
+    for rule in rules:
+        for alternative in rule.choices.listed:
+            for ref in alternative.nonterminals:
+                if ref.name not in table:
+                    raise GrammarError(
+                        f"{name}:{ref.line}:{ref.column}",
+                        f"undefined nonterminal <{ref.name}> (used in <{rule.name}>)"
+                        + _head_hint(lines, ref.line, ref.column),
+                    )
+    depths = min_depths(table)
+    endless = [rule for rule in rules if math.isinf(depths[rule.name])]
+    if endless:
+        first = endless[0]
+        also = ", ".join(f"<{r.name}>" for r in endless[1:])
+        raise GrammarError(
+            f"{name}:{first.line}:{first.column}",
+            f"rule <{first.name}> can never terminate: every alternative needs a rule that "
+            f"never terminates" + (f" (also {also})" if also else ""),
+        )
+    return {key: int(value) for key, value in depths.items()}
+
+
+def _head_hint(lines: list[str], line: int, column: int) -> str:
+    """A reference that opens its line is usually a rule head whose ``::=`` went missing."""
+    if 0 < line <= len(lines) and not lines[line - 1][: column - 1].strip():
+        return "; is '::=' missing after it?"
+    return ""
+
+
+def min_depths(table: AbcMapping[str, Rule]) -> dict[str, float]:
+    """Minimum derivation-tree depth of every rule (``inf`` if it can never terminate).
+
+    A terminal-only alternative has depth 1; an alternative has depth one more than its
+    deepest reference.  Iterating to the fixed point is Bellman-Ford on the rule graph.
+    """
+    depth: dict[str, float] = {rule: math.inf for rule in table}
+    changed = True
+    while changed:
+        changed = False
+        for rule in table.values():
+            best = depth[rule.name]
+            for segment in rule.choices.segments:
+                if isinstance(segment, Grid):
+                    best = min(best, 1.0)
+                    continue
+                for alternative in segment.alternatives:
+                    height = 1 + max(
+                        (depth[ref.name] for ref in alternative.nonterminals), default=0.0
+                    )
+                    best = min(best, height)
+            if best < depth[rule.name]:
+                depth[rule.name] = best
+                changed = True
+    return depth
+
+
+def reachable(table: AbcMapping[str, Rule], start: str) -> list[str]:
+    """Rules reachable from ``start``, in discovery order (iterative, any grammar depth)."""
+    seen, order, todo = {start}, [start], [start]
+    while todo:
+        rule = table[todo.pop()]
+        for alternative in rule.choices.listed:
+            for ref in alternative.nonterminals:
+                if ref.name not in seen:
+                    seen.add(ref.name)
+                    order.append(ref.name)
+                    todo.append(ref.name)
+    return order
+
+
+def warnings_for(rules: tuple[Rule, ...], name: str) -> tuple[GrammarWarning, ...]:
+    """Unused rules and unit productions, in file order."""
+    table = {rule.name: rule for rule in rules}
+    used = set(reachable(table, rules[0].name))
+    found: list[GrammarWarning] = []
+    for rule in rules:
+        where = f"{name}:{rule.line}:{rule.column}"
+        if rule.name not in used:
+            found.append(GrammarWarning(
+                where, f"rule <{rule.name}> is never used (unreachable from <{rules[0].name}>)"
+            ))
+        if len(rule.choices) == 1:
+            found.append(GrammarWarning(
+                where, f"unit production: <{rule.name}> has one alternative, "
+                "so expanding it consumes a codon for nothing",
+            ))
+    return tuple(found)
+
+
+def expected_codons(table: AbcMapping[str, Rule], start: str, consume_unit: bool = True) -> float:
+    """Expected codons a uniformly random, unbounded genotype uses to derive ``start``.
+
+    Expanding rule r reads one codon and then, on average, ``M[r, s]`` copies of each rule
+    s (the mean count of <s> over r's alternatives): a multi-type branching process.  The
+    expected total E solves ``E = c + M E``; it is finite exactly when the spectral radius
+    of M is below 1, otherwise (e.g. the thesis' critical ``leaf | <if>`` trees) it is inf.
+    """
+    names = reachable(table, start)
+    index = {rule: i for i, rule in enumerate(names)}
+    size = len(names)
+    matrix = np.zeros((size, size))
+    cost = np.ones(size)
+    for rule in names:
+        choices = table[rule].choices
+        row = index[rule]
+        if len(choices) == 1 and not consume_unit:
+            cost[row] = 0.0
+        for segment in choices.segments:
+            if isinstance(segment, Listed):
+                for alternative in segment.alternatives:
+                    for ref in alternative.nonterminals:
+                        matrix[row, index[ref.name]] += 1.0 / len(choices)
+    radius = float(max(abs(np.linalg.eigvals(matrix)))) if size else 0.0
+    if radius >= 1.0 - 1e-9:
+        return math.inf
+    solution = np.linalg.solve(np.eye(size) - matrix, cost)
+    return float(solution[index[start]])

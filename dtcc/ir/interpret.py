@@ -1,0 +1,127 @@
+"""The reference semantics of the IR: which leaf fires for an observation.
+
+Every emitted artefact (Python, C, the in-process closures) is tested against this module,
+so it is written for obviousness, not speed. Arithmetic is IEEE-754 double precision with no
+exceptions: division goes through ``semantics.div`` (``x / 0`` is ±inf or NaN, as in C), and
+min/max through ``semantics.fmin``/``fmax`` (defined by a comparison, so the NaN choice is
+the same in every target). Comparisons are Python's, which are IEEE's: any comparison with
+NaN is false, so a NaN input takes the ``else`` branch, except ``!=``, which is true.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from dtcc.errors import IRError
+from dtcc.ir.nodes import BinOp, Call, Compare, Const, Expr, Leaf, Neg, Split, Tree, Var
+from dtcc.ir.semantics import div, fmax, fmin
+
+__all__ = ["evaluate", "interpret", "test"]
+
+
+def _read(values: Sequence[float], index: int) -> float:
+    try:
+        return values[index]
+    except IndexError:
+        raise IRError(
+            f"the tree reads x[{index}] but the observation has {len(values)} values"
+        ) from None
+
+
+def _evaluate(expr: Expr, values: Sequence[float]) -> float:
+    match expr:
+        case Const(value=value):
+            return value
+        case Var(index=index):
+            return _read(values, index)
+        case Neg(operand=operand):
+            return -_evaluate(operand, values)
+        case BinOp(op=op, left=left, right=right):
+            a = _evaluate(left, values)  # left operand first, as every target does
+            b = _evaluate(right, values)
+            match op:
+                case "+":
+                    return a + b
+                case "-":
+                    return a - b
+                case "*":
+                    return a * b
+                case "/":
+                    return div(a, b)
+                case _:
+                    raise IRError(f"unknown arithmetic operator {op!r}")
+        case Call(fn=fn, args=args):
+            match fn, [_evaluate(a, values) for a in args]:
+                case "abs", [x]:
+                    return abs(x)
+                case "min", [x, y]:
+                    return fmin(x, y)
+                case "max", [x, y]:
+                    return fmax(x, y)
+                case _:
+                    raise IRError(f"unknown function {fn!r}/{len(args)}")
+        case _:
+            raise IRError(f"not an expression node: {type(expr).__name__}")
+
+
+def _test(compare: Compare, values: Sequence[float]) -> bool:
+    a = _evaluate(compare.left, values)
+    b = _evaluate(compare.right, values)
+    match compare.op:
+        case "<":
+            return a < b
+        case "<=":
+            return a <= b
+        case ">":
+            return a > b
+        case ">=":
+            return a >= b
+        case "==":
+            return a == b
+        case "!=":
+            return a != b
+        case _:
+            raise IRError(f"unknown comparison operator {compare.op!r}")
+
+
+def _floats(observation: Sequence[float]) -> tuple[float, ...]:
+    # Python floats, whatever came in: numpy scalars would warn instead of following div's
+    # IEEE rules, and ints would make "/" exact where every target rounds.
+    return tuple(float(v) for v in observation)
+
+
+def evaluate(expr: Expr, observation: Sequence[float]) -> float:
+    """The value of a real expression, ``x[i]`` being ``observation[i]``.
+
+    Raises:
+        IRError: If the expression reads past the end of ``observation``.
+    """
+    return _evaluate(expr, _floats(observation))
+
+
+def test(compare: Compare, observation: Sequence[float]) -> bool:
+    """The truth of a comparison (IEEE: false with a NaN operand, except for ``!=``)."""
+    return _test(compare, _floats(observation))
+
+
+test.__test__ = False  # type: ignore[attr-defined]  # not a pytest test when imported
+
+
+def interpret(tree: Tree, observation: Sequence[float]) -> Leaf:
+    """The leaf that fires for ``observation``: the decision every target must reproduce.
+
+    A loop, not a recursion, so trees of any depth are fine.
+
+    Raises:
+        IRError: If a test reads past the end of ``observation``.
+    """
+    values = _floats(observation)
+    node = tree
+    while True:
+        match node:
+            case Leaf():
+                return node
+            case Split(test=compare, then=then, other=other):
+                node = then if _test(compare, values) else other
+            case _:
+                raise IRError(f"not a tree node: {type(node).__name__}")

@@ -1,0 +1,270 @@
+"""Proof-based dead-branch removal: drop a branch only when it provably cannot be taken.
+
+A split whose test is always true (or always false) given the tests on the path to it and
+the task's input bounds is replaced by the branch that is always taken. Proofs are exact:
+
+- tests whose linear form reads one variable use interval reasoning with open and closed
+  ends (``x < c`` false means ``x >= c``, so ``x < -1`` then ``x < -1`` is proven true);
+- other linear tests use exact linear programming over the rationals (sympy's simplex,
+  ``lpmin``); strict inequalities are handled exactly with a slack variable ``t``: a system
+  with strict rows ``a·x < b`` is feasible iff ``max t`` subject to ``a·x + t <= b`` is > 0;
+- non-linear tests (calls, products of variables, division by a variable) are left alone
+  and say nothing to the tests below them.
+
+Contract (what "provably" means). The proof is over real-valued observations inside
+``bounds`` (closed intervals, ±inf meaning unbounded; inputs without a bound are unbounded):
+the DESIGN's task bounds, where observations are finite numbers, never NaN. Under it:
+
+- a test on one variable against a constant (``x[i] < c``, ``c >= x[i]``) is evaluated in
+  floating point exactly as over the reals, so the pruned tree decides exactly as before;
+- a test with arithmetic (``0.3*x[0] + 0.2*x[1] < 0.5``) is proven over the reals; the
+  float evaluation may differ from the real one within a few ulps of its hyperplane, so the
+  decision is kept for inputs that are not that close to a threshold;
+- a NaN input takes ``else`` at every ordered test, so a NaN may reach a branch the proof
+  calls impossible; NaN observations are outside the contract.
+
+With ``bounds=None`` only the path's own tests constrain the inputs.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from fractions import Fraction
+from functools import lru_cache
+from typing import TypeAlias
+
+from sympy import Eq, Rational, S, Symbol
+from sympy.solvers.simplex import InfeasibleLPError, UnboundedLPError, lpmin
+
+from dtcc.errors import IRError
+from dtcc.ir.nodes import Compare, Const, Leaf, Split, Tree
+from dtcc.ir.walk import number_leaves
+from dtcc.passes.linear import Constraint, Linear, compare_form
+
+__all__ = ["deadcode"]
+
+Box: TypeAlias = tuple[tuple[float, float], ...]
+Alternatives: TypeAlias = tuple[tuple[Constraint, ...], ...]
+_MAX_LP_ROWS = 64  # beyond this a proof is not attempted (sympy's simplex is exact but slow)
+_NEGATION = {"<": ">=", "<=": ">", ">": "<=", ">=": "<", "==": "!=", "!=": "=="}
+
+
+def deadcode(tree: Tree, bounds: Sequence[tuple[float, float]] | None = None) -> Tree:
+    """Remove the branches that provably cannot be taken; leaf ids are renumbered.
+
+    Args:
+        tree: the tree to prune.
+        bounds: ``(low, high)`` per input, ``±inf`` allowed; inputs past the end are free.
+
+    Returns:
+        A tree that decides as ``tree`` on every observation the module contract covers.
+
+    Raises:
+        IRError: a bound is NaN or has ``low > high``.
+    """
+    box = _check_bounds(bounds)
+    return number_leaves(_prune(tree, (), box))
+
+
+def _check_bounds(bounds: Sequence[tuple[float, float]] | None) -> Box:
+    box: list[tuple[float, float]] = []
+    for index, (low, high) in enumerate(bounds or ()):
+        low, high = float(low), float(high)
+        if math.isnan(low) or math.isnan(high) or low > high:
+            raise IRError(f"input {index}: bad bounds ({low}, {high})", "deadcode")
+        box.append((low, high))
+    return tuple(box)
+
+
+def _prune(node: Tree, path: tuple[Constraint, ...], box: Box) -> Tree:
+    match node:
+        case Leaf():
+            return node
+        case Split(test=test, then=then, other=other):
+            verdict = _decide(test, path, box)
+            if verdict is True:
+                return _prune(then, path, box)
+            if verdict is False:
+                return _prune(other, path, box)
+            then_path = path + _assume(test, test.op)
+            other_path = path + _assume(test, _NEGATION[test.op])
+            return Split(test, _prune(then, then_path, box), _prune(other, other_path, box))
+        case _:
+            raise TypeError(f"not a tree node: {type(node).__name__}")
+
+
+def _alternatives(form: Linear, op: str) -> Alternatives:
+    """``form op 0`` as a disjunction of conjunctions of ``<``, ``<=``, ``==`` rows."""
+    neg = form.scale(Fraction(-1))
+    match op:
+        case "<" | "<=" | "==":
+            return ((Constraint(form, op),),)
+        case ">":
+            return ((Constraint(neg, "<"),),)
+        case ">=":
+            return ((Constraint(neg, "<="),),)
+        case "!=":
+            return ((Constraint(form, "<"),), (Constraint(neg, "<"),))
+        case _:
+            raise ValueError(f"unknown comparison operator {op!r}")
+
+
+def _assume(test: Compare, op: str) -> tuple[Constraint, ...]:
+    """What the path learns when ``test`` evaluates like ``op`` (nothing if not convex)."""
+    form = compare_form(test)
+    if form is None or form[0].is_constant:
+        return ()
+    options = _alternatives(form[0], op)
+    return options[0] if len(options) == 1 else ()
+
+
+def _decide(test: Compare, path: tuple[Constraint, ...], box: Box) -> bool | None:
+    """True / False when the test is proven constant on the path, else None."""
+    if isinstance(test.left, Const) and isinstance(test.right, Const):
+        return _float_compare(test.op, test.left.value, test.right.value)
+    form = compare_form(test)
+    if form is None:
+        return None
+    linear, op = form
+    if not any(_feasible(path, alt, box) for alt in _alternatives(linear, _NEGATION[op])):
+        return True
+    if not any(_feasible(path, alt, box) for alt in _alternatives(linear, op)):
+        return False
+    return None
+
+
+def _float_compare(op: str, a: float, b: float) -> bool:
+    match op:
+        case "<":
+            return a < b
+        case "<=":
+            return a <= b
+        case ">":
+            return a > b
+        case ">=":
+            return a >= b
+        case "==":
+            return a == b
+        case "!=":
+            return a != b
+        case _:
+            raise ValueError(f"unknown comparison operator {op!r}")
+
+
+def _feasible(path: tuple[Constraint, ...], extra: tuple[Constraint, ...], box: Box) -> bool:
+    """Whether path ∧ extra ∧ bounds has a real solution (True when the question is too big)."""
+    candidates = _relevant(path, extra)
+    for row in candidates:
+        if row.form.is_constant and not _holds(row.rel, row.form.const):
+            return False
+    rows = tuple(row for row in candidates if not row.form.is_constant)
+    used = sorted({i for row in rows for i, _ in row.form.coeffs})
+    local = tuple(box[i] if i < len(box) else (-math.inf, math.inf) for i in used)
+    return _solve(frozenset(rows), tuple(used), local)
+
+
+def _holds(rel: str, value: Fraction) -> bool:
+    return value < 0 if rel == "<" else value <= 0 if rel == "<=" else value == 0
+
+
+def _relevant(path: tuple[Constraint, ...], extra: tuple[Constraint, ...]) -> list[Constraint]:
+    """The query rows plus the path rows connected to them through shared variables."""
+    chosen = list(extra)
+    seen = {i for row in extra for i, _ in row.form.coeffs}
+    rest = list(path)
+    grown = True
+    while grown:
+        grown = False
+        for row in list(rest):
+            names = {i for i, _ in row.form.coeffs}
+            if names & seen:
+                chosen.append(row)
+                seen |= names
+                rest.remove(row)
+                grown = True
+    return chosen
+
+
+@lru_cache(maxsize=8192)
+def _solve(rows: frozenset[Constraint], used: tuple[int, ...], local: Box) -> bool:
+    if all(len(row.form.coeffs) == 1 for row in rows):
+        return _intervals(rows, dict(zip(used, local, strict=True)))
+    if len(rows) + 2 * len(used) > _MAX_LP_ROWS:
+        return True
+    return _lp_feasible(rows, dict(zip(used, local, strict=True)))
+
+
+End: TypeAlias = tuple[Fraction | None, bool]  # (value or None for infinite, strict)
+
+
+def _intervals(rows: frozenset[Constraint], box: dict[int, tuple[float, float]]) -> bool:
+    """Exact feasibility of one-variable rows: intersect intervals with open/closed ends."""
+    lows: dict[int, End] = {i: _bound(lo) for i, (lo, _) in box.items()}
+    highs: dict[int, End] = {i: _bound(hi) for i, (_, hi) in box.items()}
+    for row in rows:
+        ((index, weight),) = row.form.coeffs
+        point = -row.form.const / weight
+        strict = row.rel == "<"
+        if row.rel == "==" or weight > 0:
+            highs[index] = _tighter(highs[index], (point, strict), upper=True)
+        if row.rel == "==" or weight < 0:
+            lows[index] = _tighter(lows[index], (point, strict), upper=False)
+    for index in box:
+        (lo, lo_strict), (hi, hi_strict) = lows[index], highs[index]
+        if lo is not None and hi is not None:
+            if lo > hi or (lo == hi and (lo_strict or hi_strict)):
+                return False
+    return True
+
+
+def _bound(value: float) -> End:
+    return (None, False) if math.isinf(value) else (Fraction(value), False)
+
+
+def _tighter(old: End, new: End, upper: bool) -> End:
+    if old[0] is None or new[0] is None:
+        return new if old[0] is None else old
+    if old[0] == new[0]:
+        return (old[0], old[1] or new[1])
+    closer = new[0] < old[0] if upper else new[0] > old[0]
+    return new if closer else old
+
+
+def _lp_feasible(rows: frozenset[Constraint], box: dict[int, tuple[float, float]]) -> bool:
+    """Exact feasibility by simplex; strict rows get a shared slack ``t`` that must be > 0."""
+    symbols = {i: Symbol(f"x{i}", real=True) for i in box}
+    slack = Symbol("t", real=True)
+    strict = any(row.rel == "<" for row in rows)
+    system: list[object] = []
+    for row in rows:
+        expr = sum((_rational(w) * symbols[i] for i, w in row.form.coeffs),
+                   _rational(row.form.const))
+        match row.rel:
+            case "<":
+                system.append(expr + slack <= 0)
+            case "<=":
+                system.append(expr <= 0)
+            case "==":
+                system.append(Eq(expr, 0))
+            case _:
+                raise ValueError(f"unknown relation {row.rel!r}")
+    for i, (low, high) in box.items():
+        if not math.isinf(low):
+            system.append(symbols[i] >= _rational(Fraction(low)))
+        if not math.isinf(high):
+            system.append(symbols[i] <= _rational(Fraction(high)))
+    if strict:
+        system.append(slack <= 1)
+    try:
+        optimum, _ = lpmin(-slack if strict else S.Zero, system)
+    except InfeasibleLPError:
+        return False
+    except UnboundedLPError:
+        return True
+    return bool(-optimum > 0) if strict else True
+
+
+def _rational(value: Fraction) -> Rational:
+    """An exact sympy rational (sympy would turn a float into an inexact ``Float``)."""
+    return Rational(value.numerator, value.denominator)

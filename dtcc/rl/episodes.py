@@ -1,0 +1,123 @@
+"""Episode loops and episode seeds: the innermost code of the whole search.
+
+Both loops read everything they need into locals before the first step, convert each
+observation to a tuple of Python floats once (``tuple(obs.tolist())``), pass actions as
+Python ints, and touch no numpy per step. Their arithmetic is exactly that of
+``dtcc.rl.qlearning.select``/``update`` (a test replays one against the other).
+
+Seeds: a root ``SeedSequence`` has fixed child branches for training episodes, test
+episodes, the Q-learning Generator and the input-noise Generator. Episode seeds are 64-bit:
+training seeds have the top bit clear and test seeds have it set, so the two sets are
+disjoint by construction, whatever the root seed.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any, Final, Literal
+
+import numpy as np
+
+from dtcc.rl.qlearning import LeafTables, QParams, UniformStream
+
+__all__ = ["EnvStep", "episode_seeds", "generator", "greedy_episode", "learning_episode",
+           "seed_sequence"]
+
+EnvStep = Callable[[int], tuple[Any, Any, Any, Any, Any]]
+TreeFn = Callable[[tuple[float, ...]], int]
+_BRANCH: Final = {"train": 0, "test": 1, "q": 2, "noise": 3}
+_TOP_BIT: Final = 1 << 63
+
+
+def seed_sequence(seed: int | np.random.SeedSequence) -> np.random.SeedSequence:
+    """The root sequence of a seed (an int, or a sequence spawned by the search)."""
+    return seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
+
+
+def _branch(seed: int | np.random.SeedSequence, name: str) -> np.random.SeedSequence:
+    # Built from entropy + spawn key rather than .spawn(), which would mutate the parent.
+    root = seed_sequence(seed)
+    return np.random.SeedSequence(root.entropy, spawn_key=(*root.spawn_key, _BRANCH[name]))
+
+
+def episode_seeds(seed: int | np.random.SeedSequence, n: int,
+                  stream: Literal["train", "test"]) -> list[int]:
+    """``n`` environment reset seeds of one stream; train and test never share a seed."""
+    words = _branch(seed, stream).generate_state(n, dtype=np.uint64).tolist()
+    top = 0 if stream == "train" else _TOP_BIT
+    return [(w >> 1) | top for w in words]
+
+
+def generator(seed: int | np.random.SeedSequence, stream: Literal["q", "noise"]
+              ) -> np.random.Generator:
+    """The Generator of the Q-learning (initial values, ε decisions) or of input noise."""
+    return np.random.Generator(np.random.PCG64(_branch(seed, stream)))
+
+
+def learning_episode(step: EnvStep, first_obs: Any, tree: TreeFn, tables: LeafTables,
+                     forced: list[int], epsilon: float, params: QParams,
+                     uniforms: UniformStream) -> tuple[float, int, float]:
+    """Run one ε-greedy episode with Q-learning on; returns (return, steps, final ε).
+
+    ``forced[leaf]`` is a fixed action for ``Action(k)`` leaves and -1 for learned ones.
+    """
+    q, visits, gamma = tables.q, tables.visits, params.discount
+    auto = params.learning_rate == "auto"
+    alpha = 0.0 if auto else float(params.learning_rate)
+    stop_bootstrap = not params.always_bootstrap
+    decay = params.epsilon_decay if params.decay_per == "step" else 1.0
+    n_actions = len(q[0])
+    buffer, position, size = uniforms.buffer, uniforms.position, len(uniforms.buffer)
+    leaf = tree(tuple(first_obs.tolist()))
+    total, steps = 0.0, 0
+    while True:
+        row = q[leaf]
+        if position == size:
+            buffer, position, size = uniforms.refill(), 0, len(uniforms.buffer)
+        u = buffer[position]
+        position += 1
+        action = forced[leaf]
+        if action < 0:
+            if u < epsilon:
+                action = min(int(u / epsilon * n_actions), n_actions - 1)
+            else:
+                action = row.index(max(row))
+        obs, reward, terminated, truncated, _ = step(action)
+        total += reward
+        steps += 1
+        nxt = tree(tuple(obs.tolist()))
+        counts = visits[leaf]
+        n = counts[action] + 1
+        counts[action] = n
+        if terminated and stop_bootstrap:
+            target = reward
+        else:
+            target = reward + gamma * max(q[nxt])
+        row[action] += (1.0 / n if auto else alpha) * (target - row[action])
+        epsilon *= decay
+        if terminated or truncated:
+            break
+        leaf = nxt
+    uniforms.buffer, uniforms.position = buffer, position
+    return float(total), steps, epsilon
+
+
+def greedy_episode(step: EnvStep, first_obs: Any, tree: TreeFn, actions: list[int],
+                   leaf_counts: list[int], noise: Callable[[Any], Any] | None = None
+                   ) -> tuple[float, int]:
+    """Run one episode with fixed leaf actions, counting leaf visits; (return, steps).
+
+    ``noise``, if given, perturbs each raw observation (a numpy array) before the tree.
+    """
+    obs = first_obs if noise is None else noise(first_obs)
+    total, steps = 0.0, 0
+    while True:
+        leaf = tree(tuple(obs.tolist()))
+        leaf_counts[leaf] += 1
+        obs, reward, terminated, truncated, _ = step(actions[leaf])
+        total += reward
+        steps += 1
+        if terminated or truncated:
+            return float(total), steps
+        if noise is not None:
+            obs = noise(obs)

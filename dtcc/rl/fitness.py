@@ -1,0 +1,299 @@
+"""Fitness of a tree (thesis Algorithm 3) and greedy testing of a trained tree.
+
+``Evaluator`` is what a worker process holds: it builds the task's environment once and
+reuses it for every tree it is handed, so a generation costs environment *steps*, not
+environment constructions. ``train`` and ``evaluate_greedy`` are one-shot conveniences.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from types import TracebackType
+from typing import Any, Final, Literal
+
+import numpy as np
+
+from dtcc.errors import ConfigError, DtccError
+from dtcc.ir.nodes import Action, Leaf, Learned, Split, Tree
+from dtcc.ir.program import Features
+from dtcc.ir.walk import leaves
+from dtcc.rl.closure import compile_tree
+from dtcc.rl.episodes import (
+    TreeFn,
+    episode_seeds,
+    generator,
+    greedy_episode,
+    learning_episode,
+)
+from dtcc.rl.qlearning import LeafTables, QParams, UniformStream, epsilon_at, greedy
+from dtcc.tasks import TaskSpec, feature_stage
+
+__all__ = ["INVALID_FITNESS", "EarlyStopping", "Evaluator", "TestResult", "TrainResult",
+           "evaluate_greedy", "resolve_leaves", "train"]
+
+INVALID_FITNESS: Final = -1000.0
+"""Fitness of a genotype that maps to no tree (thesis: −10³, far below any real score)."""
+
+
+@dataclass(frozen=True, slots=True)
+class EarlyStopping:
+    """Stop training once learning stalls (thesis 3.2, LunarLander: Δ_e = 30).
+
+    After every Δ_e episodes except the first Δ_e, the mean return of the last Δ_e episodes
+    is compared with the mean of the Δ_e before them; if it is lower, training stops.
+    """
+
+    delta: int = 30
+    """Δ_e, the window in episodes."""
+    score: Literal["window", "all"] = "window"
+    """Fitness when stopping is on: mean of the last window (the original code) or of all."""
+
+    def __post_init__(self) -> None:
+        if isinstance(self.delta, bool) or not isinstance(self.delta, int) or self.delta < 1:
+            raise ConfigError("early_stopping.delta", f"must be an integer >= 1, got {self.delta!r}")
+        if self.score not in ("window", "all"):
+            raise ConfigError("early_stopping.score", f"must be 'window' or 'all', got {self.score!r}")
+
+    def should_stop(self, returns: Sequence[float]) -> bool:
+        """Whether training stops after these returns (checked at 2Δ, 3Δ, … episodes)."""
+        n, d = len(returns), self.delta
+        if n < 2 * d or n % d:
+            return False
+        return statistics.fmean(returns[n - d:]) < statistics.fmean(returns[n - 2 * d:n - d])
+
+
+@dataclass(frozen=True, slots=True)
+class TrainResult:
+    """What training a tree produced: its fitness and the learned leaf tables."""
+
+    fitness: float
+    """The fitness: mean training return (or the last window's, with early stopping)."""
+    returns: tuple[float, ...]
+    """Return of every training episode, learning on, in order."""
+    q: tuple[tuple[float, ...], ...]
+    """Learned action values, one row per leaf id."""
+    visits: tuple[tuple[int, ...], ...]
+    """Updates per (leaf id, action)."""
+    steps: int
+    """Environment steps used."""
+    stopped_early: bool
+    """Whether early stopping ended training before ``n_episodes``."""
+
+    def leaf_actions(self) -> dict[int, int]:
+        """The greedy action of each leaf id (ties to the lowest index)."""
+        return {leaf: greedy(list(row)) for leaf, row in enumerate(self.q)}
+
+
+@dataclass(frozen=True, slots=True)
+class TestResult:
+    """Greedy test episodes, learning off."""
+
+    __test__ = False  # not a pytest test class
+
+    returns: tuple[float, ...]
+    """Return of every test episode."""
+    mean: float
+    std: float
+    """Population standard deviation of the returns."""
+    min: float
+    max: float
+    solved_share: float
+    """Share of episodes whose return reached the task's solve threshold."""
+    solved: bool
+    """Mean return ≥ the solve threshold (the thesis' resolution criterion)."""
+    leaf_visits: dict[int, int]
+    """Steps on which each leaf id fired (coverage)."""
+    steps: int
+
+
+def resolve_leaves(tree: Tree, leaf_actions: Mapping[int, int] | None = None) -> Tree:
+    """The tree with every ``Learned`` leaf replaced by ``Action(leaf_actions[id])``.
+
+    Raises:
+        DtccError: A learned leaf has no action in ``leaf_actions``.
+    """
+    match tree:
+        case Leaf(id=leaf_id, output=Learned()):
+            if leaf_actions is None or leaf_id not in leaf_actions:
+                raise DtccError("leaves", f"leaf {leaf_id} is learned but has no action")
+            return Leaf(leaf_id, Action(int(leaf_actions[leaf_id])))
+        case Leaf():
+            return tree
+        case Split(test=test, then=then, other=other):
+            return Split(test, resolve_leaves(then, leaf_actions),
+                         resolve_leaves(other, leaf_actions))
+        case _:
+            raise TypeError(f"not a tree node: {type(tree).__name__}")
+
+
+def _fixed_actions(tree: Tree, n_actions: int, learned: int) -> list[int]:
+    """Per leaf id: the ``Action(k)`` of a fixed leaf, ``learned`` for a ``Learned`` one."""
+    rows = [learned] * (max(leaf.id for leaf in leaves(tree)) + 1)
+    for leaf in leaves(tree):
+        match leaf.output:
+            case Learned():
+                pass
+            case Action(k=k) if k < n_actions:
+                rows[leaf.id] = k
+            case other:
+                raise DtccError("leaves", f"leaf {leaf.id}: {other} is not a discrete action "
+                                          f"below {n_actions}")
+    return rows
+
+
+class Evaluator:
+    """Trains and tests trees on one task, reusing one environment for all of them.
+
+    A worker process builds one ``Evaluator`` and calls ``fitness`` for every individual it
+    receives; results depend only on the tree and the seed, never on what ran before.
+    """
+
+    def __init__(self, task: TaskSpec, qparams: QParams | None = None, n_episodes: int = 10,
+                 early_stopping: EarlyStopping | None = None,
+                 features: Features | None = None) -> None:
+        """Build the environment and the feature stage.
+
+        Raises:
+            DtccError: The task's actions are not discrete (Q-learning leaves pick one of
+                finitely many actions), or ``n_episodes`` is not positive.
+        """
+        if task.output_kind != "discrete":
+            raise DtccError(f"task {task.id}", "Q-learning leaves need a discrete action space; "
+                            f"this task's outputs are {task.output_kind}")
+        if n_episodes < 1:
+            raise ConfigError("n_episodes", f"must be >= 1, got {n_episodes}")
+        self.task = task
+        self.qparams = qparams or QParams()
+        self.n_episodes = n_episodes
+        self.early_stopping = early_stopping
+        self.env = task.make()
+        self._stage = feature_stage(task, features)
+        self._identity = features is None or features.kind == "identity"
+
+    def __enter__(self) -> Evaluator:
+        return self
+
+    def __exit__(self, kind: type[BaseException] | None, value: BaseException | None,
+                 traceback: TracebackType | None) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """Release the environment."""
+        self.env.close()
+
+    def _tree_fn(self, tree: Tree) -> TreeFn:
+        policy = compile_tree(tree, self.task.n_inputs)
+        if self._identity:
+            return policy
+        stage = self._stage
+        return lambda obs: policy(stage(obs))
+
+    def fitness(self, tree: Tree | None, seed: int | np.random.SeedSequence) -> float:
+        """Algorithm 3's score of a tree, or ``INVALID_FITNESS`` if the genotype gave none."""
+        return INVALID_FITNESS if tree is None else self.train(tree, seed).fitness
+
+    def train(self, tree: Tree, seed: int | np.random.SeedSequence) -> TrainResult:
+        """Run the training episodes with Q-learning on; see ``train``."""
+        params, es, n_actions = self.qparams, self.early_stopping, self.task.n_actions
+        fn = self._tree_fn(tree)
+        forced = _fixed_actions(tree, n_actions, -1)
+        rng = generator(seed, "q")
+        tables = LeafTables.create(len(forced), n_actions, params, rng)
+        uniforms = UniformStream(rng)
+        reset, step = self.env.reset, self.env.step
+        returns: list[float] = []
+        steps, epsilon, stopped = 0, params.epsilon, False
+        for k, env_seed in enumerate(episode_seeds(seed, self.n_episodes, "train")):
+            obs, _ = reset(seed=env_seed)
+            if params.decay_per == "episode":
+                epsilon = epsilon_at(params, k)
+            ret, used, epsilon = learning_episode(step, obs, fn, tables, forced, epsilon,
+                                                  params, uniforms)
+            returns.append(ret)
+            steps += used
+            if es is not None and es.should_stop(returns):
+                stopped = True
+                break
+        window = returns[-es.delta:] if es is not None and es.score == "window" else returns
+        return TrainResult(
+            fitness=statistics.fmean(window), returns=tuple(returns),
+            q=tuple(tuple(float(v) for v in row) for row in tables.q),
+            visits=tuple(tuple(row) for row in tables.visits), steps=steps,
+            stopped_early=stopped,
+        )
+
+    def evaluate(self, tree: Tree, leaf_actions: Mapping[int, int] | None, episodes: int,
+                 seed: int | np.random.SeedSequence, noise_sigma: float = 0.0) -> TestResult:
+        """Greedy test episodes; see ``evaluate_greedy``."""
+        if episodes < 1 or not noise_sigma >= 0.0:
+            raise ConfigError("test", f"need episodes >= 1 and noise_sigma >= 0, got "
+                                      f"{episodes}, {noise_sigma}")
+        actions = _fixed_actions(resolve_leaves(tree, leaf_actions), self.task.n_actions, 0)
+        fn = self._tree_fn(tree)
+        counts = [0] * len(actions)
+        noise = None
+        if noise_sigma > 0.0:
+            rng = generator(seed, "noise")
+            noise = lambda obs: obs + rng.normal(0.0, noise_sigma, obs.shape)  # noqa: E731
+        reset, step = self.env.reset, self.env.step
+        returns, steps = [], 0
+        for env_seed in episode_seeds(seed, episodes, "test"):
+            obs, _ = reset(seed=env_seed)
+            ret, used = greedy_episode(step, obs, fn, actions, counts, noise)
+            returns.append(ret)
+            steps += used
+        return _test_result(returns, steps, self.task.solve_threshold,
+                            {leaf.id: counts[leaf.id] for leaf in leaves(tree)})
+
+
+def _test_result(returns: list[float], steps: int, threshold: float,
+                 visits: dict[int, int]) -> TestResult:
+    mean = statistics.fmean(returns)
+    return TestResult(
+        returns=tuple(returns), mean=mean, std=statistics.pstdev(returns),
+        min=min(returns), max=max(returns),
+        solved_share=sum(r >= threshold for r in returns) / len(returns),
+        solved=bool(mean >= threshold), leaf_visits=visits, steps=steps,
+    )
+
+
+def train(tree: Tree, task: TaskSpec, qparams: QParams, n_episodes: int,
+          seeds: int | np.random.SeedSequence, early_stopping: EarlyStopping | None = None,
+          *, features: Features | None = None) -> TrainResult:
+    """Train a tree's leaves by Q-learning for ``n_episodes`` (Algorithm 3).
+
+    Args:
+        tree: The tree; ``Learned`` leaves learn, ``Action(k)`` leaves always take ``k``.
+        task: A discrete-action task.
+        qparams: Q-learning hyperparameters.
+        n_episodes: Training episodes (n_e), fewer if early stopping triggers.
+        seeds: Root seed: the training episodes' reset seeds and the Q-learning Generator
+            (initial values, ε decisions) both derive from it.
+        early_stopping: Optional stopping rule (thesis LunarLander setup).
+        features: Optional feature stage applied to every observation before the tree.
+    """
+    with Evaluator(task, qparams, n_episodes, early_stopping, features) as evaluator:
+        return evaluator.train(tree, seeds)
+
+
+def evaluate_greedy(tree: Tree, leaf_actions: Mapping[int, int] | None, task: TaskSpec,
+                    episodes: int, seed: int | np.random.SeedSequence,
+                    noise_sigma: float = 0.0, *, features: Features | None = None
+                    ) -> TestResult:
+    """Test a tree greedily, learning off, on episodes disjoint from any training episode.
+
+    Args:
+        tree: The tree; ``Learned`` leaves take ``leaf_actions[id]``.
+        leaf_actions: Greedy action per learned leaf id (``TrainResult.leaf_actions()``).
+        task: A discrete-action task.
+        episodes: Number of test episodes (the thesis uses 100).
+        seed: Root seed; test reset seeds come from a stream disjoint from training's.
+        noise_sigma: Standard deviation of Gaussian noise added to every raw observation
+            component before the feature stage (robustness tests); 0 for none.
+        features: Optional feature stage, as in training.
+    """
+    with Evaluator(task, None, 1, None, features) as evaluator:
+        return evaluator.evaluate(tree, leaf_actions, episodes, seed, noise_sigma)

@@ -1,0 +1,152 @@
+"""Q-learning in the leaves of a decision tree (thesis eq. 3.1–3.3).
+
+Each leaf holds one action value per action. The tree maps a state to a leaf, so the leaf
+stands in for the state: ``T(s, a) += α [r + γ max_a' T(s', a') − T(s, a)]``. Everything
+here is plain Python lists and floats: the tables are tiny (leaves × actions) and are read
+and written once per environment step, where numpy's per-call overhead would dominate.
+
+Conventions (the same in the fast episode loop and the reference functions below):
+
+* Argmax ties go to the lowest action index (``row.index(max(row))``), so greedy choices
+  are deterministic; the original code broke ties at random.
+* One uniform ``u`` is drawn per decision. ``u < ε`` explores with action
+  ``floor(u / ε · n_actions)`` — conditional on exploring, ``u / ε`` is again uniform — so
+  one draw decides both, and draws come in pre-drawn batches from the passed Generator.
+* A terminated transition does not bootstrap (the episode's value ends there); a truncated
+  one (time limit) does, from the real next state. ``always_bootstrap`` reproduces the
+  original code, which bootstrapped from every final state.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Final, Literal
+
+import numpy as np
+
+from dtcc.errors import ConfigError
+
+__all__ = ["LeafTables", "QParams", "UniformStream", "epsilon_at", "greedy", "select", "update"]
+
+_BATCH: Final = 1024
+
+
+@dataclass(frozen=True, slots=True)
+class QParams:
+    """Hyperparameters of the leaves' Q-learning (thesis Tables 3.4–3.6); validated once."""
+
+    epsilon: float = 0.05
+    """ε0, the probability of a uniformly random action (eq. 3.1)."""
+    epsilon_decay: float = 1.0
+    """ε_k = decay^k · ε0; 1.0 keeps ε fixed (Table 3.6 uses 0.99 with ε0 = 1)."""
+    decay_per: Literal["episode", "step"] = "episode"
+    """What k counts: training episodes seen, or environment steps ("samples") seen."""
+    learning_rate: float | Literal["auto"] = 0.001
+    """α, or "auto" for 1/v with v the visits of the (leaf, action) pair including this one."""
+    discount: float = 0.9
+    """γ, the discount of the bootstrapped next-leaf value (eq. 3.2)."""
+    q_low: float = -1.0
+    """Lower end of the uniform initialisation of Q (Table 3.4: U(-1, 1))."""
+    q_high: float = 1.0
+    """Upper end of the initialisation; equal to ``q_low`` for a constant (Table 3.6: 0)."""
+    always_bootstrap: bool = False
+    """Bootstrap even from terminal states, as the thesis' original code did."""
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.epsilon <= 1.0:
+            raise ConfigError("qlearning.epsilon", f"must lie in [0, 1], got {self.epsilon}")
+        if not 0.0 < self.epsilon_decay <= 1.0:
+            raise ConfigError("qlearning.epsilon_decay",
+                              f"must lie in (0, 1], got {self.epsilon_decay}")
+        if self.decay_per not in ("episode", "step"):
+            raise ConfigError("qlearning.decay_per",
+                              f"must be 'episode' or 'step', got {self.decay_per!r}")
+        lr = self.learning_rate
+        if lr != "auto" and (isinstance(lr, str | bool) or not 0.0 < lr <= 1.0):
+            raise ConfigError("qlearning.learning_rate",
+                              f"must be 'auto' or a number in (0, 1], got {lr!r}")
+        if not 0.0 <= self.discount <= 1.0:
+            raise ConfigError("qlearning.discount", f"must lie in [0, 1], got {self.discount}")
+        if not (math.isfinite(self.q_low) and math.isfinite(self.q_high)) or (
+                self.q_low > self.q_high):
+            raise ConfigError("qlearning.q_low",
+                              f"need finite q_low <= q_high, got [{self.q_low}, {self.q_high}]")
+
+
+@dataclass(slots=True)
+class LeafTables:
+    """Per-leaf action values and (leaf, action) visit counts, indexed by leaf id."""
+
+    q: list[list[float]]
+    visits: list[list[int]]
+
+    @classmethod
+    def create(cls, n_rows: int, n_actions: int, params: QParams,
+               rng: np.random.Generator) -> LeafTables:
+        """Rows for leaf ids ``0 … n_rows-1``, Q drawn uniformly in ``[q_low, q_high)``."""
+        if params.q_low == params.q_high:
+            q = [[float(params.q_low)] * n_actions for _ in range(n_rows)]
+        else:
+            q = rng.uniform(params.q_low, params.q_high, size=(n_rows, n_actions)).tolist()
+        return cls(q, [[0] * n_actions for _ in range(n_rows)])
+
+
+class UniformStream:
+    """Uniforms in [0, 1) from a Generator, drawn in batches, consumed strictly in order.
+
+    The fast episode loop reads ``buffer``/``position`` into locals and writes them back,
+    so the stream (and every result) depends only on the Generator's seed.
+    """
+
+    __slots__ = ("buffer", "position", "rng")
+
+    def __init__(self, rng: np.random.Generator) -> None:
+        self.rng = rng
+        self.buffer: list[float] = []
+        self.position = 0
+
+    def refill(self) -> list[float]:
+        """A fresh batch (the old one is used up); resets the position."""
+        self.buffer = self.rng.random(_BATCH).tolist()
+        self.position = 0
+        return self.buffer
+
+    def next(self) -> float:
+        """The next uniform (the reference path; the fast loop inlines this)."""
+        if self.position == len(self.buffer):
+            self.refill()
+        value = self.buffer[self.position]
+        self.position += 1
+        return value
+
+
+def epsilon_at(params: QParams, k: int) -> float:
+    """ε_k = decay^k · ε0, with k the episodes (or steps) seen so far."""
+    return params.epsilon * params.epsilon_decay ** k
+
+
+def greedy(row: list[float]) -> int:
+    """The action with the highest value; ties go to the lowest index."""
+    return row.index(max(row))
+
+
+def select(row: list[float], epsilon: float, u: float) -> int:
+    """ε-greedy choice (eq. 3.1) decided by one uniform ``u`` in [0, 1)."""
+    if u < epsilon:
+        return min(int(u / epsilon * len(row)), len(row) - 1)
+    return greedy(row)
+
+
+def update(tables: LeafTables, leaf: int, action: int, reward: float, next_leaf: int,
+           terminated: bool, params: QParams) -> None:
+    """One Bellman update of ``Q[leaf][action]`` (eq. 3.2) after observing the next leaf."""
+    counts = tables.visits[leaf]
+    counts[action] += 1
+    if terminated and not params.always_bootstrap:
+        target = reward
+    else:
+        target = reward + params.discount * max(tables.q[next_leaf])
+    lr = 1.0 / counts[action] if params.learning_rate == "auto" else params.learning_rate
+    row = tables.q[leaf]
+    row[action] += lr * (target - row[action])

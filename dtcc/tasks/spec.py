@@ -1,0 +1,223 @@
+"""Task specifications: what a gymnasium environment's numbers mean, and how to make it.
+
+A ``TaskSpec`` is the one place that knows an environment's input names, the words a reviewer
+reads ("pole angle θ"), units, bounds and action names. The IR only ever sees its
+``Signature``; emitters see its ``InputSpec`` tuple; the RL layer calls ``make``.
+
+Bounds are the observation space's own (sound: every observation lies inside them, which is
+what a dead-branch pass may rely on). The thesis (chapter 3.2, Tables 3.1–3.3) also gives
+working ranges for inputs the space leaves unbounded, e.g. CartPole's velocities; those are
+kept separately as ``scales`` and used only for min-max normalisation.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import gymnasium
+import numpy as np
+
+from dtcc.errors import DtccError
+from dtcc.ir.program import InputSpec, OutputKind, Signature
+
+__all__ = ["BUILTIN_TASKS", "TaskSpec", "get_task"]
+
+Kwargs = tuple[tuple[str, Any], ...]
+
+
+@dataclass(frozen=True, slots=True)
+class TaskSpec:
+    """A gymnasium task as dtcc sees it.
+
+    Attributes:
+        id: The gymnasium id passed to ``gymnasium.make`` (may be ``module:Env-vN``).
+        inputs: One ``InputSpec`` per observation component, in observation order.
+        actions: Names of the discrete actions, or of the continuous action components.
+        output_kind: ``discrete`` for Q-learning leaves, ``continuous`` for chapter 4.
+        solve_threshold: Mean return at or above which the task counts as solved.
+        max_episode_steps: The TimeLimit of one episode (``None`` if the env has none).
+        scales: ``(low, high)`` per input for min-max normalisation: the thesis' working
+            ranges where it gives them, else the bounds (possibly infinite).
+        env_kwargs: Extra keyword arguments for ``gymnasium.make`` (e.g. ``continuous``).
+        kind: Always ``gymnasium`` here; other task families use other kinds.
+    """
+
+    id: str
+    inputs: tuple[InputSpec, ...]
+    actions: tuple[str, ...]
+    output_kind: OutputKind = "discrete"
+    solve_threshold: float = math.inf
+    max_episode_steps: int | None = None
+    scales: tuple[tuple[float, float], ...] = ()
+    env_kwargs: Kwargs = field(default=())
+    kind: str = "gymnasium"
+
+    def __post_init__(self) -> None:
+        for spec in self.inputs:
+            if not spec.name.isidentifier():
+                raise DtccError(f"task {self.id}", f"input name {spec.name!r} is not an identifier")
+        if len({spec.name for spec in self.inputs}) != len(self.inputs):
+            raise DtccError(f"task {self.id}", "input names are not unique")
+        if not self.scales:
+            object.__setattr__(self, "scales", tuple((i.low, i.high) for i in self.inputs))
+        if len(self.scales) != len(self.inputs):
+            raise DtccError(f"task {self.id}", "one (low, high) scale per input is required")
+
+    @property
+    def n_inputs(self) -> int:
+        """Number of observation components."""
+        return len(self.inputs)
+
+    @property
+    def n_actions(self) -> int:
+        """Number of discrete actions (or continuous action components)."""
+        return len(self.actions)
+
+    @property
+    def signature(self) -> Signature:
+        """The view the parser and type checker need: input names and output kind/count."""
+        return Signature(tuple(i.name for i in self.inputs), self.output_kind, self.n_actions)
+
+    def make(self, render_mode: str | None = None) -> gymnasium.Env[Any, Any]:
+        """Build the environment, keeping its TimeLimit but without the passive env checker.
+
+        The checker only validates the environment's own API on the first steps; dtcc builds
+        many environments of well-known ids, so it is skipped for speed (ordering and time
+        limits are kept, so episode semantics are exactly gymnasium's).
+        """
+        kwargs = dict(self.env_kwargs)
+        if render_mode is not None:
+            kwargs["render_mode"] = render_mode
+        return gymnasium.make(self.id, disable_env_checker=True, **kwargs)
+
+
+def _inputs(rows: list[tuple[str, str, str, float, float]]) -> tuple[InputSpec, ...]:
+    return tuple(InputSpec(n, label, unit, low, high) for n, label, unit, low, high in rows)
+
+
+_INF = math.inf
+_CARTPOLE = TaskSpec(
+    id="CartPole-v1",
+    inputs=_inputs([
+        ("x", "cart position x", "m", -4.8, 4.8),
+        ("v", "cart velocity v", "m/s", -_INF, _INF),
+        ("theta", "pole angle θ", "rad", -0.41887903, 0.41887903),
+        ("omega", "pole angular velocity ω", "rad/s", -_INF, _INF),
+    ]),
+    actions=("push_left", "push_right"),
+    solve_threshold=475.0,
+    max_episode_steps=500,
+    # Table 3.1: const_x [-4.8, 4.8), const_v [-5, 5), const_θ ±0.418, const_ω ±0.836.
+    scales=((-4.8, 4.8), (-5.0, 5.0), (-0.418, 0.418), (-0.836, 0.836)),
+)
+_MOUNTAINCAR_INPUTS = _inputs([
+    ("position", "car position x", "m", -1.2, 0.6),
+    ("velocity", "car velocity v", "m/s", -0.07, 0.07),
+])
+_MOUNTAINCAR = TaskSpec(
+    id="MountainCar-v0", inputs=_MOUNTAINCAR_INPUTS, actions=("left", "none", "right"),
+    solve_threshold=-110.0, max_episode_steps=200,
+)
+_MOUNTAINCAR_CONT = TaskSpec(
+    id="MountainCarContinuous-v0", inputs=_MOUNTAINCAR_INPUTS, actions=("force",),
+    output_kind="continuous", solve_threshold=90.0, max_episode_steps=999,
+)
+_LANDER_INPUTS = _inputs([
+    ("p_x", "horizontal position p_x", "m", -2.5, 2.5),
+    ("p_y", "vertical position p_y", "m", -2.5, 2.5),
+    ("v_x", "horizontal velocity v_x", "m/s", -10.0, 10.0),
+    ("v_y", "vertical velocity v_y", "m/s", -10.0, 10.0),
+    ("theta", "angle from vertical θ", "rad", -2 * math.pi, 2 * math.pi),
+    ("omega", "angular velocity ω", "rad/s", -10.0, 10.0),
+    ("left_leg", "left leg contact c_l", "", 0.0, 1.0),
+    ("right_leg", "right leg contact c_r", "", 0.0, 1.0),
+])
+# Chapter 3.2 (LunarLander-v2): p ±1.5 m, v ±5 m/s, θ ±π rad, ω ±5 rad/s, legs {0, 1}.
+_LANDER_SCALES = ((-1.5, 1.5), (-1.5, 1.5), (-5.0, 5.0), (-5.0, 5.0), (-math.pi, math.pi),
+                  (-5.0, 5.0), (0.0, 1.0), (0.0, 1.0))
+_LANDER = TaskSpec(
+    id="LunarLander-v3", inputs=_LANDER_INPUTS, actions=("nop", "left", "main", "right"),
+    solve_threshold=200.0, max_episode_steps=1000, scales=_LANDER_SCALES,
+)
+_LANDER_CONT = TaskSpec(
+    id="LunarLander-v3", inputs=_LANDER_INPUTS, actions=("main", "lateral"),
+    output_kind="continuous", solve_threshold=200.0, max_episode_steps=1000,
+    scales=_LANDER_SCALES, env_kwargs=(("continuous", True),),
+)
+
+BUILTIN_TASKS: dict[str, TaskSpec] = {
+    "CartPole-v1": _CARTPOLE,
+    "MountainCar-v0": _MOUNTAINCAR,
+    "MountainCarContinuous-v0": _MOUNTAINCAR_CONT,
+    "LunarLander-v3": _LANDER,
+}
+"""The thesis' environments with reviewer-facing names (LunarLander-v3 replaces v2)."""
+
+
+def get_task(task_id: str, **kwargs: Any) -> TaskSpec:
+    """The spec of a gymnasium task, built in or read from the environment's spaces.
+
+    Args:
+        task_id: A registered id (``CartPole-v1``) or ``module:Env-vN``, which imports
+            ``module`` first so it can register the environment (gymnasium's own syntax).
+        **kwargs: Keyword arguments for ``gymnasium.make``; ``LunarLander-v3`` with
+            ``continuous=True`` gives the continuous built-in spec.
+
+    Raises:
+        DtccError: Unknown id (with close matches), or a space dtcc cannot drive.
+    """
+    if task_id == "LunarLander-v3" and kwargs == {"continuous": True}:
+        return _LANDER_CONT
+    if task_id in BUILTIN_TASKS and not kwargs:
+        return BUILTIN_TASKS[task_id]
+    return _generic(task_id, kwargs)
+
+
+def _unknown(task_id: str, error: Exception) -> DtccError:
+    name = task_id.split(":")[-1]
+    close = difflib.get_close_matches(name, list(gymnasium.registry), n=3, cutoff=0.6)
+    hint = f"; did you mean {', '.join(close)}?" if close else ""
+    return DtccError(f"task {task_id}", f"unknown gymnasium environment ({error}){hint}")
+
+
+def _generic(task_id: str, kwargs: Mapping[str, Any]) -> TaskSpec:
+    """Read names and bounds from the spaces: inputs ``x0, x1, …``, actions ``a0, a1, …``."""
+    try:
+        env = gymnasium.make(task_id, disable_env_checker=True, **kwargs)
+    except (gymnasium.error.Error, ModuleNotFoundError) as error:
+        raise _unknown(task_id, error) from None
+    try:
+        obs_space, act_space = env.observation_space, env.action_space
+        limit = env.spec.max_episode_steps if env.spec is not None else None
+        threshold = env.spec.reward_threshold if env.spec is not None else None
+    finally:
+        env.close()
+    box = gymnasium.spaces.Box
+    if not isinstance(obs_space, box) or len(obs_space.shape) != 1:
+        raise DtccError(f"task {task_id}",
+                        f"observation space {obs_space} is not a flat Box; dtcc needs a vector")
+    inputs = tuple(
+        InputSpec(f"x{i}", f"observation {i}", "", _bound(lo), _bound(hi))
+        for i, (lo, hi) in enumerate(zip(obs_space.low.tolist(), obs_space.high.tolist()))
+    )
+    if isinstance(act_space, gymnasium.spaces.Discrete):
+        actions, kind = tuple(f"a{i}" for i in range(int(act_space.n))), "discrete"
+    elif isinstance(act_space, box) and len(act_space.shape) == 1:
+        actions, kind = tuple(f"u{i}" for i in range(act_space.shape[0])), "continuous"
+    else:
+        raise DtccError(f"task {task_id}",
+                        f"action space {act_space} is neither Discrete nor a flat Box")
+    return TaskSpec(
+        id=task_id, inputs=inputs, actions=actions, output_kind=kind,  # type: ignore[arg-type]
+        solve_threshold=math.inf if threshold is None else float(threshold),
+        max_episode_steps=limit, env_kwargs=tuple(sorted(kwargs.items())),
+    )
+
+
+def _bound(value: float) -> float:
+    """Box bounds at float32's extremes mean "unbounded"; keep them infinite, not 3.4e38."""
+    return value if abs(value) < float(np.finfo(np.float32).max) else math.copysign(_INF, value)

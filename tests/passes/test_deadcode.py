@@ -1,0 +1,152 @@
+"""deadcode: remove branches proven unreachable from the path's tests and the input bounds."""
+
+from __future__ import annotations
+
+import math
+import random
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from dtcc.errors import IRError
+from dtcc.ir.interpret import interpret
+from dtcc.ir.nodes import Tree
+from dtcc.ir.parse import parse
+from dtcc.ir.walk import leaves, splits
+from dtcc.metrics import complexity
+from dtcc.passes import deadcode
+from tests.passes.helpers import near_threshold
+from tests.passes.trees import BOX, linear_trees, observations_in, orthogonal_trees, probe_points
+from tests.strategies import trees
+
+INF = math.inf
+
+
+def test_nested_test_implied_by_ancestor() -> None:
+    tree = parse("if x[0] < -1 then (if x[0] < 0 then action(0) else action(1)) else action(2)")
+    assert deadcode(tree) == parse("if x[0] < -1 then action(0) else action(2)")
+
+
+def test_nested_test_contradicted_in_else_branch() -> None:
+    tree = parse("if x[0] < 0 then action(0) else (if x[0] < -1 then action(1) else action(2))")
+    assert deadcode(tree) == parse("if x[0] < 0 then action(0) else action(2)")
+
+
+def test_strict_and_non_strict_ends() -> None:
+    # x < 1 false means x >= 1, so x <= 1 there is only possible at x = 1: not decided.
+    kept = parse("if x[0] < 1 then action(0) else (if x[0] <= 1 then action(1) else action(2))")
+    assert deadcode(kept) == kept
+    # x <= 1 false means x > 1, so x < 1 there is impossible (the else branch stays).
+    gone = parse("if x[0] <= 1 then action(0) else (if x[0] < 1 then action(1) else action(2))")
+    assert deadcode(gone) == parse("if x[0] <= 1 then action(0) else action(2)")
+    # The same test twice: the second is proven true (open end), renumbered.
+    twice = parse("if x[0] < 1 then (if x[0] < 1 then slot(0) else slot(1)) else slot(2)")
+    assert deadcode(twice) == parse("if x[0] < 1 then slot(0) else slot(2)")
+
+
+def test_equality_tests() -> None:
+    tree = parse("if x[0] == 2 then (if x[0] > 1 then action(0) else action(1)) else action(2)")
+    assert deadcode(tree) == parse("if x[0] == 2 then action(0) else action(2)")
+    ne = parse("if x[0] > 3 then (if x[0] != 2 then action(0) else action(1)) else action(2)")
+    assert deadcode(ne) == parse("if x[0] > 3 then action(0) else action(2)")
+
+
+def test_bounds_decide_orthogonal_tests() -> None:
+    tree = parse("if x[0] > 5 then action(0) else action(1)")
+    assert deadcode(tree, bounds=[(-1, 1)]) == parse("action(1)")
+    assert deadcode(tree, bounds=[(-1, 5)]) == parse("action(1)")
+    assert deadcode(tree, bounds=[(-1, 6)]) == tree
+    assert deadcode(tree) == tree
+
+
+def test_oblique_condition_impossible_within_bounds() -> None:
+    # On [0,1]^2, x0 + x1 <= 2 always, so x0 + x1 > 2.5 never holds.
+    tree = parse("if dot([1, 1]) > 2.5 then action(0) else action(1)")
+    assert deadcode(tree, bounds=[(0, 1), (0, 1)]) == parse("action(1)")
+    assert deadcode(tree, bounds=[(0, 2), (0, 1)]) == tree
+
+
+def test_oblique_condition_implied_by_path() -> None:
+    # x0 < 0 and x1 < 0 on the path imply x0 + 2 x1 < 0 (strict: needs the slack LP).
+    tree = parse("if x[0] < 0 then (if x[1] < 0 then (if dot([1, 2]) < 0 then action(0) "
+                 "else action(1)) else action(2)) else action(2)")
+    assert deadcode(tree) == parse(
+        "if x[0] < 0 then (if x[1] < 0 then action(0) else action(2)) else action(2)")
+    # On the boundary: x0 <= 0, x1 <= 0 allow x0 + 2 x1 == 0, so "< 0" is not proven.
+    closed = parse("if x[0] <= 0 then (if x[1] <= 0 then (if dot([1, 2]) < 0 then action(0) "
+                   "else action(1)) else action(2)) else action(2)")
+    assert deadcode(closed) == closed
+
+
+def test_oblique_ancestor_decides_orthogonal_child() -> None:
+    # x0 + x1 < 1 with x1 >= 0 (bounds) implies x0 < 1.
+    tree = parse("if x[0] + x[1] < 1 then (if x[0] >= 1 then action(0) else action(1)) "
+                 "else action(2)")
+    assert deadcode(tree, bounds=[(-INF, INF), (0, INF)]) == parse(
+        "if x[0] + x[1] < 1 then action(1) else action(2)")
+    assert deadcode(tree) == tree
+
+
+def test_non_linear_tests_are_left_alone() -> None:
+    tree = parse("if x[0] * x[0] < -1 then action(0) else action(1)")
+    assert deadcode(tree, bounds=[(-1, 1)]) == tree
+    calls = parse("if abs(x[0]) < -1 then action(0) else action(1)")
+    assert deadcode(calls) == calls
+    # ...and teach nothing to the tests below them.
+    below = parse("if x[0] * x[1] < 0 then (if x[0] * x[1] < 0 then action(0) else action(1)) "
+                  "else action(2)")
+    assert deadcode(below) == below
+
+
+def test_constant_tests() -> None:
+    assert deadcode(parse("if 1 < 2 then action(0) else action(1)")) == parse("action(0)")
+    assert deadcode(parse("if x[0] - x[0] > 1 then action(0) else action(1)")) == \
+        parse("action(1)")
+
+
+def test_bad_bounds_raise() -> None:
+    with pytest.raises(IRError):
+        deadcode(parse("leaf"), bounds=[(1, 0)])
+    with pytest.raises(IRError):
+        deadcode(parse("leaf"), bounds=[(math.nan, 0)])
+
+
+def _check(tree: Tree, pruned: Tree, obs: tuple[float, ...]) -> None:
+    assert interpret(pruned, obs).output == interpret(tree, obs).output, obs
+
+
+@settings(max_examples=200, deadline=None)
+@given(orthogonal_trees(), st.randoms(use_true_random=False), observations_in(BOX))
+def test_orthogonal_exact_on_thresholds_and_bounds(
+    tree: Tree, rnd: random.Random, obs: tuple[float, ...]
+) -> None:
+    pruned = deadcode(tree, bounds=BOX)
+    assert complexity(pruned) <= complexity(tree)
+    assert deadcode(pruned, bounds=BOX) == pruned
+    assert len(leaves(pruned)) <= len(leaves(tree))
+    _check(tree, pruned, obs)
+    points = probe_points(tree, BOX)
+    for _ in range(40):
+        probe = tuple(rnd.choice([p for p in points if lo <= p <= hi]) for lo, hi in BOX)
+        _check(tree, pruned, probe)
+
+
+@settings(max_examples=60, deadline=None)
+@given(linear_trees(), observations_in(BOX))
+def test_linear_trees_keep_decision(tree: Tree, obs: tuple[float, ...]) -> None:
+    pruned = deadcode(tree, bounds=BOX)
+    assert complexity(pruned) <= complexity(tree)
+    assert deadcode(pruned, bounds=BOX) == pruned
+    if not near_threshold(obs, tree):
+        _check(tree, pruned, obs)
+
+
+@settings(max_examples=100, deadline=None)
+@given(trees(n_inputs=3, max_leaves=8), observations_in(BOX))
+def test_random_trees_keep_decision(tree: Tree, obs: tuple[float, ...]) -> None:
+    pruned = deadcode(tree)
+    assert complexity(pruned) <= complexity(tree)
+    assert len(splits(pruned)) <= len(splits(tree))
+    if not near_threshold(obs, tree):
+        _check(tree, pruned, obs)

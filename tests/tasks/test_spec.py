@@ -1,0 +1,91 @@
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from dtcc.errors import ConfigError, DtccError
+from dtcc.ir.program import Features
+from dtcc.tasks import BUILTIN_TASKS, feature_stage, get_task, minmax_bounds, program_inputs
+
+
+@pytest.mark.parametrize("task_id", sorted(BUILTIN_TASKS))
+def test_builtin_specs_match_the_real_spaces(task_id: str) -> None:
+    task = get_task(task_id)
+    env = task.make()
+    try:
+        obs_space, act_space = env.observation_space, env.action_space
+        assert obs_space.shape == (task.n_inputs,)
+        if task.output_kind == "discrete":
+            assert act_space.n == task.n_actions
+        else:
+            assert act_space.shape == (task.n_actions,)
+        for spec, low, high in zip(task.inputs, obs_space.low, obs_space.high):
+            # Bounds are sound: never tighter than the space (infinite where unbounded).
+            assert spec.low <= low + 1e-6 and spec.high >= high - 1e-6
+            assert spec.name.isidentifier() and spec.label
+        assert env.spec is not None and env.spec.max_episode_steps == task.max_episode_steps
+    finally:
+        env.close()
+    assert task.signature.input_names == tuple(i.name for i in task.inputs)
+    assert task.signature.n_outputs == task.n_actions
+
+
+def test_thesis_numbers() -> None:
+    cart = get_task("CartPole-v1")
+    assert [i.name for i in cart.inputs] == ["x", "v", "theta", "omega"]
+    assert cart.actions == ("push_left", "push_right") and cart.solve_threshold == 475
+    assert math.isinf(cart.inputs[1].high) and cart.scales[1] == (-5.0, 5.0)
+    assert get_task("MountainCar-v0").solve_threshold == -110
+    lander = get_task("LunarLander-v3")
+    assert lander.actions == ("nop", "left", "main", "right") and lander.n_inputs == 8
+    cont = get_task("LunarLander-v3", continuous=True)
+    assert cont.output_kind == "continuous" and cont.n_actions == 2
+    assert cont.make().action_space.shape == (2,)
+    assert get_task("MountainCarContinuous-v0").solve_threshold == 90
+
+
+def test_generic_spec_from_the_spaces() -> None:
+    task = get_task("Acrobot-v1")
+    assert [i.name for i in task.inputs] == [f"x{i}" for i in range(6)]
+    assert task.n_actions == 3 and task.output_kind == "discrete"
+    assert task.inputs[4].high == pytest.approx(4 * math.pi)
+    assert task.max_episode_steps == 500
+
+
+def test_generic_spec_from_a_module_entry_point() -> None:
+    task = get_task("tests.tasks.toy_env:DtccToy-v0")
+    assert task.n_inputs == 3 and task.actions == ("a0", "a1")
+    assert task.inputs[1].high == 2.0 and math.isinf(task.inputs[2].low)
+    assert task.max_episode_steps == 50
+    env = task.make()
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (3,)
+    with pytest.raises(ConfigError, match="x2"):
+        minmax_bounds(task)
+
+
+def test_unknown_id_suggests_close_matches() -> None:
+    with pytest.raises(DtccError, match="did you mean CartPole-v1"):
+        get_task("CartPol-v1")
+    with pytest.raises(DtccError, match="unknown gymnasium environment"):
+        get_task("no_such_module_xyz:Foo-v0")
+
+
+def test_unsupported_spaces_are_refused() -> None:
+    with pytest.raises(DtccError, match="not a flat Box"):
+        get_task("tests.tasks.toy_env:DtccGrid-v0")
+
+
+def test_minmax_maps_bounds_to_unit_interval() -> None:
+    cart = get_task("CartPole-v1")
+    stage = feature_stage(cart, Features("minmax"))
+    assert stage((-4.8, -5.0, -0.418, -0.836)) == (0.0, 0.0, 0.0, 0.0)
+    assert stage((4.8, 5.0, 0.418, 0.836)) == (1.0, 1.0, 1.0, 1.0)
+    low, high = cart.scales[2]
+    assert stage((0.0, 0.0, 0.1, 0.0))[2] == (0.1 - low) / (high - low)
+    assert feature_stage(cart, Features("identity"))((1.0, 2.0)) == (1.0, 2.0)
+    assert [(i.low, i.high) for i in program_inputs(cart, Features("minmax"))] == list(
+        cart.scales)
+    with pytest.raises(ConfigError, match="unknown feature stage"):
+        feature_stage(cart, Features("vision"))

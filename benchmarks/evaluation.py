@@ -10,7 +10,8 @@
     ε-greedy and numpy argmax.
 All three use ``gymnasium.make(id, disable_env_checker=True)`` (TimeLimit kept), the same
 tree, the same Q-learning parameters and the same episode seeds; measurements are
-interleaved per repeat and the medians reported. Last line:
+interleaved per repeat and the medians reported, in process CPU time by default (other jobs
+on a shared machine inflate wall time unevenly; ``--clock wall`` for perf_counter). Last line:
 ``overhead=<b/a> speedup_vs_thesis=<c/b>``.
 """
 
@@ -32,6 +33,7 @@ from dtcc.ir.walk import number_leaves
 from dtcc.rl import Evaluator, QParams, clear_cache, episode_seeds
 from dtcc.tasks import TaskSpec, get_task
 
+CLOCK = time.process_time  # CPU time of this process: robust when other jobs share the cores
 RESULTS = Path(__file__).parent / "results" / "evaluation.json"
 PARAMS = QParams(epsilon=0.05, learning_rate=0.001, discount=0.9, q_low=-1.0, q_high=1.0)
 
@@ -150,26 +152,26 @@ class ThesisTree:
 
 def bare(env: Any, seeds: list[int], actions: list[list[int]]) -> tuple[float, int]:
     reset, step = env.reset, env.step
-    start = time.perf_counter()
+    start = CLOCK()
     for env_seed, episode in zip(seeds, actions):
         reset(seed=env_seed)
         for action in episode:
             step(action)
-    return time.perf_counter() - start, sum(map(len, actions))
+    return CLOCK() - start, sum(map(len, actions))
 
 
 def dtcc_loop(evaluator: Evaluator, tree: Tree, seed: int) -> tuple[float, int]:
     clear_cache()
-    start = time.perf_counter()
+    start = CLOCK()
     result = evaluator.train(tree, seed)
-    return time.perf_counter() - start, result.steps
+    return CLOCK() - start, result.steps
 
 
 def thesis_loop(env: Any, seeds: list[int], seed: int) -> tuple[float, int]:
     """The original fitness loop: exec'd tree, numpy leaves, a final bootstrap update."""
     np.random.seed(seed)
     tree, steps = ThesisTree(), 0
-    start = time.perf_counter()
+    start = CLOCK()
     for env_seed in seeds:
         obs, _ = env.reset(seed=env_seed)
         tree.last_leaf = None
@@ -181,16 +183,21 @@ def thesis_loop(env: Any, seeds: list[int], seed: int) -> tuple[float, int]:
             if terminated or truncated:
                 break
         tree(list(obs.flatten()))  # the original's last update, from the final state
-    return time.perf_counter() - start, steps
+    return CLOCK() - start, steps
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--episodes", type=int, default=20, help="episodes per repeat")
-    parser.add_argument("--repeats", type=int, default=7, help="repeats (medians reported)")
+    parser.add_argument("--episodes", type=int, default=50, help="episodes per repeat")
+    parser.add_argument("--repeats", type=int, default=21, help="repeats (medians reported)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", type=Path, default=RESULTS)
+    parser.add_argument("--clock", choices=("cpu", "wall"), default="cpu",
+                        help="cpu: process CPU time (default; robust on shared machines); "
+                             "wall: perf_counter")
     args = parser.parse_args()
+    global CLOCK
+    CLOCK = time.process_time if args.clock == "cpu" else time.perf_counter
     task, tree = get_task("CartPole-v1"), evolved_tree()
     env = gymnasium.make(task.id, disable_env_checker=True)  # what TaskSpec.make builds
     evaluator = Evaluator(task, PARAMS, n_episodes=args.episodes)
@@ -209,7 +216,7 @@ def main() -> None:
     overhead, speedup = us["dtcc"] / us["bare"], us["thesis"] / us["dtcc"]
     report = {
         "benchmark": "evaluation", "env": task.id, "episodes": args.episodes,
-        "repeats": args.repeats, "seed": args.seed, "steps_per_repeat": steps,
+        "repeats": args.repeats, "seed": args.seed, "clock": args.clock, "steps_per_repeat": steps,
         "us_per_step_median": us, "us_per_step_samples": samples,
         "overhead": overhead, "speedup_vs_thesis": speedup,
         "python": platform.python_version(), "gymnasium": gymnasium.__version__,

@@ -70,7 +70,9 @@ def main(argv: list[str] | None = None) -> int:
     debug = "--debug" in args
     _mount()
     try:
-        app(args=args, prog_name="dtcc", standalone_mode=False)
+        status = app(args=args, prog_name="dtcc", standalone_mode=False)
+        if isinstance(status, int) and not isinstance(status, bool):
+            return status
     except DtccError as exc:
         if debug:
             raise

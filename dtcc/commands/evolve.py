@@ -125,8 +125,9 @@ def _evolve(
     grammar_obj = grammar_for(cfg, task)
     outcome = evolve(cfg, run_dir, resume=resume, reporter=RichReporter(console))
     if not outcome.finished:
-        console.print(f"stopped after generation {outcome.rows[-1].generation if outcome.rows else '—'}; "
-                      f"continue with: dtcc evolve ... --out {run_dir.path} --resume")
+        last = outcome.rows[-1].generation if outcome.rows else "—"
+        Console(stderr=True).print(f"stopped after generation {last} (checkpoint written); "
+                                   f"continue with: dtcc evolve ... --out {run_dir.path} --resume")
         raise typer.Exit(130)
     if outcome.best is None:
         raise ConfigError(str(run_dir.path), "no valid individual was found; the genotype "

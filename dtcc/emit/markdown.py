@@ -8,10 +8,12 @@ tree, and the provenance that lets anyone reproduce it.
 
 from __future__ import annotations
 
+import math
 import re
 from typing import Any, Final
 
 from dtcc.emit.common import DASH, action_names, environment, metric_rows, version
+from dtcc.emit.names import check_identifier
 from dtcc.emit.printers import format_float
 from dtcc.emit.prose import Phrase, describe, number, symbols
 from dtcc.ir.nodes import Action, Compare, Leaf, Output, Slot, Split, Tree, Value
@@ -22,7 +24,8 @@ from dtcc.policy import LeafStats, Policy
 __all__ = ["emit_markdown", "md", "mermaid_label"]
 
 _MD_SPECIAL: Final = re.compile(r"([\\`*_\[\]<>|#])")
-_MERMAID: Final = {'"': "#quot;", "#": "#35;", "<": "#lt;", ">": "#gt;", "&": "#amp;"}
+_MERMAID: Final = {'"': "#quot;", "#": "#35;", "<": "#lt;", ">": "#gt;", "&": "#amp;",
+                   "|": "#124;"}
 
 
 def md(text: str) -> str:
@@ -31,7 +34,7 @@ def md(text: str) -> str:
 
 
 def mermaid_label(text: str) -> str:
-    """Text for a quoted Mermaid node label: entity codes for quotes, brackets, ``#``, ``&``."""
+    """Text for a quoted Mermaid node label: entity codes for ``" # < > & |``."""
     return "".join(_MERMAID.get(c, c) for c in " ".join(text.split()))
 
 
@@ -115,10 +118,16 @@ def _mermaid(program: Program) -> list[str]:
     return lines
 
 
+def _bound(value: float) -> str:
+    if math.isinf(value):
+        return "∞" if value > 0 else "−∞"
+    return format_float(value)
+
+
 def _legend(program: Program) -> list[list[str]]:
     syms = symbols(program.inputs)
     return [[str(i), _code(s.name), md(s.label) or DASH, md(syms[i]), md(s.unit) or DASH,
-             f"{format_float(s.low)} … {format_float(s.high)}"]
+             f"{_bound(s.low)} … {_bound(s.high)}"]
             for i, s in enumerate(program.inputs)]
 
 
@@ -140,7 +149,12 @@ def _provenance(policy: Policy) -> list[tuple[str, str]]:
 
 
 def emit_markdown(policy: Policy, program: Program, name: str) -> dict[str, str]:
-    """Render the rule sheet of ``program`` (resolved, from ``policy``) as ``{name}.md``."""
+    """Render the rule sheet of ``program`` (resolved, from ``policy``) as ``{name}.md``.
+
+    Raises:
+        DtccError: ``name`` is not an identifier (it names a file; no paths sneak in).
+    """
+    check_identifier(name, "--name", frozenset(), "Markdown")
     phrases = {split.test: describe(split.test, program, md) for split in splits(program.tree)}
     context = {
         "title": md(program.task_id or "decision-tree policy"),

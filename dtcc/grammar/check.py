@@ -12,7 +12,7 @@ from collections.abc import Mapping as AbcMapping
 import numpy as np
 
 from dtcc.errors import GrammarError
-from dtcc.grammar.model import Grid, GrammarWarning, Listed, Rule
+from dtcc.grammar.model import Grid, GrammarWarning, Listed, NonTerminal, Rule
 
 __all__ = ["check_rules", "expected_codons", "min_depths", "reachable", "warnings_for"]
 
@@ -27,15 +27,21 @@ def check_rules(rules: tuple[Rule, ...], name: str, text: str) -> dict[str, int]
         raise GrammarError(f"{name}:1:1", "no rules: a grammar needs at least one '<name> ::= ...'")
     table = {rule.name: rule for rule in rules}
     lines = text.splitlines()
-    for rule in rules:
-        for alternative in rule.choices.listed:
-            for ref in alternative.nonterminals:
-                if ref.name not in table:
-                    raise GrammarError(
-                        f"{name}:{ref.line}:{ref.column}",
-                        f"undefined nonterminal <{ref.name}> (used in <{rule.name}>)"
-                        + _head_hint(lines, ref.line, ref.column),
-                    )
+    undefined = [
+        (ref, rule)
+        for rule in rules
+        for alternative in rule.choices.listed
+        for ref in alternative.nonterminals
+        if ref.name not in table
+    ]
+    if undefined:
+        same = [(r, u) for r, u in undefined if r.name == undefined[0][0].name]
+        ref, user = next(((r, u) for r, u in same if _opens_line(lines, r)), same[0])
+        hint = "; is '::=' missing after it?" if _opens_line(lines, ref) else ""
+        raise GrammarError(
+            f"{name}:{ref.line}:{ref.column}",
+            f"undefined nonterminal <{ref.name}> (used in <{user.name}>){hint}",
+        )
     depths = min_depths(table)
     endless = [rule for rule in rules if math.isinf(depths[rule.name])]
     if endless:
@@ -49,11 +55,9 @@ def check_rules(rules: tuple[Rule, ...], name: str, text: str) -> dict[str, int]
     return {key: int(value) for key, value in depths.items()}
 
 
-def _head_hint(lines: list[str], line: int, column: int) -> str:
+def _opens_line(lines: list[str], ref: NonTerminal) -> bool:
     """A reference that opens its line is usually a rule head whose ``::=`` went missing."""
-    if 0 < line <= len(lines) and not lines[line - 1][: column - 1].strip():
-        return "; is '::=' missing after it?"
-    return ""
+    return 0 < ref.line <= len(lines) and not lines[ref.line - 1][: ref.column - 1].strip()
 
 
 def min_depths(table: AbcMapping[str, Rule]) -> dict[str, float]:

@@ -96,7 +96,7 @@ def _syntax_error(exc: UnexpectedInput, text: str, name: str) -> GrammarError:
     if isinstance(exc, UnexpectedCharacters):
         char = text[pos] if pos < len(text) else ""
         if char in ("'", '"'):
-            label = f"unclosed quote {char}: a quoted terminal must end on the same line"
+            label = f"unclosed {char} quote: a quoted terminal must end on the same line"
         elif char == "<":
             label = ("unclosed '<': a nonterminal is '<' + a name without spaces, '|' or "
                      "quotes + '>' (quote a literal '<')")

@@ -6,7 +6,7 @@ the task's input bounds is replaced by the branch that is always taken. Proofs a
 - tests whose linear form reads one variable use interval reasoning with open and closed
   ends (``x < c`` false means ``x >= c``, so ``x < -1`` then ``x < -1`` is proven true);
 - other linear tests use exact linear programming over the rationals (sympy's simplex,
-  ``lpmin``); strict inequalities are handled exactly with a slack variable ``t``: a system
+  ``linprog``); strict inequalities are handled exactly with a slack variable ``t``: a system
   with strict rows ``a·x < b`` is feasible iff ``max t`` subject to ``a·x + t <= b`` is > 0;
 - non-linear tests (calls, products of variables, division by a variable) are left alone
   and say nothing to the tests below them.
@@ -34,12 +34,12 @@ from fractions import Fraction
 from functools import lru_cache
 from typing import TypeAlias
 
-from sympy import Eq, Rational, S, Symbol
-from sympy.solvers.simplex import InfeasibleLPError, UnboundedLPError, lpmin
+from sympy.solvers.simplex import InfeasibleLPError, UnboundedLPError, linprog
 
 from dtcc.errors import IRError
-from dtcc.ir.nodes import Compare, Const, Leaf, Split, Tree
-from dtcc.ir.walk import number_leaves
+from dtcc.ir.interpret import test as evaluate_test
+from dtcc.ir.nodes import Compare, Leaf, Split, Tree
+from dtcc.ir.walk import expr_vars, number_leaves
 from dtcc.passes.linear import Constraint, Linear, compare_form
 
 __all__ = ["deadcode"]
@@ -121,8 +121,8 @@ def _assume(test: Compare, op: str) -> tuple[Constraint, ...]:
 
 def _decide(test: Compare, path: tuple[Constraint, ...], box: Box) -> bool | None:
     """True / False when the test is proven constant on the path, else None."""
-    if isinstance(test.left, Const) and isinstance(test.right, Const):
-        return _float_compare(test.op, test.left.value, test.right.value)
+    if not any(True for side in (test.left, test.right) for _ in expr_vars(side)):
+        return evaluate_test(test, ())  # no input read: run time computes exactly this
     form = compare_form(test)
     if form is None:
         return None
@@ -132,24 +132,6 @@ def _decide(test: Compare, path: tuple[Constraint, ...], box: Box) -> bool | Non
     if not any(_feasible(path, alt, box) for alt in _alternatives(linear, op)):
         return False
     return None
-
-
-def _float_compare(op: str, a: float, b: float) -> bool:
-    match op:
-        case "<":
-            return a < b
-        case "<=":
-            return a <= b
-        case ">":
-            return a > b
-        case ">=":
-            return a >= b
-        case "==":
-            return a == b
-        case "!=":
-            return a != b
-        case _:
-            raise ValueError(f"unknown comparison operator {op!r}")
 
 
 def _feasible(path: tuple[Constraint, ...], extra: tuple[Constraint, ...], box: Box) -> bool:
@@ -231,33 +213,15 @@ def _tighter(old: End, new: End, upper: bool) -> End:
     return new if closer else old
 
 
+Matrix: TypeAlias = list[list[Fraction]]
+
+
 def _lp_feasible(rows: frozenset[Constraint], box: dict[int, tuple[float, float]]) -> bool:
     """Exact feasibility by simplex; strict rows get a shared slack ``t`` that must be > 0."""
-    symbols = {i: Symbol(f"x{i}", real=True) for i in box}
-    slack = Symbol("t", real=True)
     strict = any(row.rel == "<" for row in rows)
-    system: list[object] = []
-    for row in rows:
-        expr = sum((_rational(w) * symbols[i] for i, w in row.form.coeffs),
-                   _rational(row.form.const))
-        match row.rel:
-            case "<":
-                system.append(expr + slack <= 0)
-            case "<=":
-                system.append(expr <= 0)
-            case "==":
-                system.append(Eq(expr, 0))
-            case _:
-                raise ValueError(f"unknown relation {row.rel!r}")
-    for i, (low, high) in box.items():
-        if not math.isinf(low):
-            system.append(symbols[i] >= _rational(Fraction(low)))
-        if not math.isinf(high):
-            system.append(symbols[i] <= _rational(Fraction(high)))
-    if strict:
-        system.append(slack <= 1)
+    upper, limits, equal, targets, objective = _matrices(rows, box, strict)
     try:
-        optimum, _ = lpmin(-slack if strict else S.Zero, system)
+        optimum, _ = linprog(objective, upper, limits, equal or None, targets or None)
     except InfeasibleLPError:
         return False
     except UnboundedLPError:
@@ -265,6 +229,40 @@ def _lp_feasible(rows: frozenset[Constraint], box: dict[int, tuple[float, float]
     return bool(-optimum > 0) if strict else True
 
 
-def _rational(value: Fraction) -> Rational:
-    """An exact sympy rational (sympy would turn a float into an inexact ``Float``)."""
-    return Rational(value.numerator, value.denominator)
+def _matrices(
+    rows: frozenset[Constraint], box: dict[int, tuple[float, float]], strict: bool
+) -> tuple[Matrix, list[Fraction], Matrix, list[Fraction], list[Fraction]]:
+    """``A_ub, b_ub, A_eq, b_eq, c`` for ``linprog``, whose columns are all >= 0.
+
+    sympy's ``bounds`` argument is not reliable in sympy 1.14, so each free variable is split
+    as ``p - q`` and input bounds become rows. Columns: ``p_0 … p_k, q_0 … q_k, p_t, q_t``.
+    """
+    column = {index: position for position, index in enumerate(sorted(box))}
+    width = len(column)
+
+    def line(weights: dict[int, Fraction], slack: int) -> list[Fraction]:
+        cells = [Fraction(0)] * (2 * width + 2)
+        for index, weight in weights.items():
+            cells[column[index]], cells[width + column[index]] = weight, -weight
+        cells[2 * width], cells[2 * width + 1] = Fraction(slack), Fraction(-slack)
+        return cells
+
+    upper: Matrix = []
+    limits: list[Fraction] = []
+    equal: Matrix = []
+    targets: list[Fraction] = []
+    for row in rows:
+        if row.rel == "==":
+            equal.append(line(dict(row.form.coeffs), 0))
+            targets.append(-row.form.const)
+        else:
+            upper.append(line(dict(row.form.coeffs), 1 if row.rel == "<" else 0))
+            limits.append(-row.form.const)
+    for index, (low, high) in box.items():
+        for sign, end in ((1, high), (-1, -low)):
+            if not math.isinf(end):
+                upper.append(line({index: Fraction(sign)}, 0))
+                limits.append(Fraction(end))
+    upper.append(line({}, 1))  # t <= 1 when strict rows ask for a margin, else t <= 0
+    limits.append(Fraction(1 if strict else 0))
+    return upper, limits, equal, targets, line({}, -1 if strict else 0)

@@ -78,9 +78,26 @@ class _Lifter:
 
     def test(self, test: Compare) -> tuple[list[str], str]:
         """The temp lines this test needs, and the test's text over the temps."""
+        if not (_divides(test.left) or _divides(test.right)):
+            return [], print_compare(test, _var, _call)  # nothing to lift: print as it is
         start = len(self.lines)
         lifted = Compare(test.op, self.expr(test.left), self.expr(test.right))
         return self.lines[start:], print_compare(lifted, _var, _call)
+
+
+def _divides(expr: Expr) -> bool:
+    stack = [expr]
+    while stack:
+        match stack.pop():
+            case BinOp(op=op, left=left, right=right):
+                if op == "/":
+                    return True
+                stack += (left, right)
+            case Neg(operand=operand):
+                stack.append(operand)
+            case Call(args=args):
+                stack.extend(args)
+    return False
 
 
 def _text(expr: Expr) -> str:

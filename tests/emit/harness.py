@@ -139,9 +139,10 @@ sys.stdout.write("\\n".join(out) + "\\n")
 """
 
 
-def run_python(policy: Policy, rows: Sequence[tuple[float, ...]]) -> list[str]:
+def run_python(policy: Policy, rows: Sequence[tuple[float, ...]],
+               files: dict[str, str] | None = None) -> list[str]:
     """Answers of the emitted module, run with ``python -I -S`` (stdlib only, no dtcc)."""
-    files = render(policy, "python")
+    files = files or render(policy, "python")
     with tempfile.TemporaryDirectory() as tmp:
         for name, text in files.items():
             (Path(tmp) / name).write_text(text, encoding="utf-8")
@@ -184,9 +185,10 @@ int main(void)
 """
 
 
-def run_c(policy: Policy, rows: Sequence[tuple[float, ...]], sanitize: bool = False) -> list[str]:
+def run_c(policy: Policy, rows: Sequence[tuple[float, ...]], sanitize: bool = False,
+          files: dict[str, str] | None = None) -> list[str]:
     """Answers of the emitted C, built with gcc's strictest C99 flags into a driver."""
-    files = render(policy, "c")
+    files = files or render(policy, "c")
     kind = policy.program.outputs.kind
     with tempfile.TemporaryDirectory() as tmp:
         for name, text in files.items():

@@ -138,3 +138,25 @@ def test_python_random_trees(policy: Policy) -> None:
 @given(random_policies())
 def test_c_random_trees(policy: Policy) -> None:
     check_c(policy)
+
+
+@pytest.mark.e2e
+@pytest.mark.c_lang
+@pytest.mark.parametrize("target", ["python", "c"])
+def test_harness_catches_a_one_ulp_threshold_change(target: str) -> None:
+    """The comparison can fail: nudge one threshold by one ulp in the emitted text."""
+    from dtcc.emit import render
+    from dtcc.emit.printers import format_float
+
+    policy = thesis_policy("orthogonal")
+    files = render(policy, target)
+    nudged = format_float(math.nextafter(0.01, 1.0))
+    source, code = ("policy.py", "if pole_angle < 0.01:") if target == "python" else (
+        "policy.c", "if (pole_angle < 0.01)")
+    assert files[source].count(code) == 1
+    files[source] = files[source].replace(code, code.replace("0.01", nudged))
+    rows = observations(policy.program, N)
+    run = run_python if target == "python" else run_c
+    got = run(policy, rows, files=files)  # type: ignore[operator]
+    problem = first_difference(got, expected(policy, rows), rows)
+    assert problem is not None and "0.01" in problem

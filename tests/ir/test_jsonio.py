@@ -68,8 +68,8 @@ def plain(obj: object) -> bool:
 
 
 @settings(max_examples=300, deadline=None)
-@given(st.sampled_from(["discrete", "continuous", "regression"]).flatmap(
-    lambda kind: trees(n_inputs=4, kind=kind, n_outputs=3)))
+@given(st.one_of([trees(n_inputs=4, kind=kind, n_outputs=3)
+                  for kind in ("discrete", "continuous", "regression")]))
 def test_round_trip_through_json_text(tree: Tree) -> None:
     data = to_json(tree)
     assert plain(data)

@@ -122,8 +122,8 @@ def test_round_trip_discrete(tree: Tree) -> None:
 
 
 @settings(max_examples=100, deadline=None)
-@given(st.sampled_from(["classes", "continuous", "regression"]).flatmap(
-    lambda kind: trees(n_inputs=3, kind=kind, n_outputs=4)))
+@given(st.one_of([trees(n_inputs=3, kind=kind, n_outputs=4)
+                  for kind in ("classes", "continuous", "regression")]))
 def test_round_trip_other_output_kinds(tree: Tree) -> None:
     assert parse(to_text(tree)) == tree
 

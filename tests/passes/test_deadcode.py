@@ -150,3 +150,26 @@ def test_random_trees_keep_decision(tree: Tree, obs: tuple[float, ...]) -> None:
     assert len(splits(pruned)) <= len(splits(tree))
     if not near_threshold(obs, tree):
         _check(tree, pruned, obs)
+
+
+def test_oblique_equalities_use_the_lp() -> None:
+    tree = parse("if x[0] + x[1] == 1 then (if x[0] + x[1] > 0.5 then action(0) else action(1))"
+                 " else action(2)")
+    assert deadcode(tree) == parse("if x[0] + x[1] == 1 then action(0) else action(2)")
+    ne = parse("if x[0] + x[1] != 1 then action(0) else "
+               "(if x[0] + x[1] < 1 then action(1) else action(2))")
+    assert deadcode(ne) == parse("if x[0] + x[1] != 1 then action(0) else action(2)")
+    # x0 - x1 == 0 and x0 + x1 == 2 pin x0 = x1 = 1; x0 < 1 is then impossible.
+    pinned = parse("if x[0] - x[1] == 0 then (if x[0] + x[1] == 2 then (if x[0] < 1 then "
+                   "action(0) else action(1)) else action(2)) else action(2)")
+    assert deadcode(pinned) == parse("if x[0] - x[1] == 0 then (if x[0] + x[1] == 2 then "
+                                     "action(1) else action(2)) else action(2)")
+
+
+def test_input_free_tests_follow_float_semantics() -> None:
+    # Over the reals 0.1 + 0.2 > 0.3 (their doubles), in floats too; 1/0 is +inf at run time.
+    assert deadcode(parse("if 0.1 + 0.2 > 0.3 then action(0) else action(1)")) == \
+        parse("action(0)")
+    assert deadcode(parse("if 1 / 0 > 1e300 then action(0) else action(1)")) == \
+        parse("action(0)")
+    assert deadcode(parse("if abs(-2) < 1 then action(0) else action(1)")) == parse("action(1)")

@@ -1,0 +1,51 @@
+"""``dtcc compile POLICY --target python|c|markdown``: a policy file to deployable files.
+
+Everything is rendered in memory first and only then written, each file atomically, so a
+bad name, target or policy leaves the output directory exactly as it was.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from dtcc.artifacts import ensure_writable_dir, write_text
+
+__all__ = ["compile_policy", "register"]
+
+
+def compile_policy(policy_path: Path, target: str, out_dir: Path, name: str) -> list[Path]:
+    """Render ``policy_path`` for ``target`` and write the files into ``out_dir``.
+
+    Returns:
+        The written paths, in file-name order.
+
+    Raises:
+        DtccError: unreadable or invalid policy, unknown target, bad name, or an output
+            directory that cannot be created or written.
+    """
+    from dtcc.emit import render
+    from dtcc.policy import load
+
+    files = render(load(policy_path), target, name)
+    ensure_writable_dir(out_dir)
+    return [write_text(out_dir / file_name, files[file_name]) for file_name in sorted(files)]
+
+
+def register(app: typer.Typer) -> None:
+    """Mount ``compile`` on the ``dtcc`` application."""
+
+    @app.command("compile")
+    def compile_command(
+        policy: Path = typer.Argument(..., help="The *.policy.json file to compile."),
+        target: str = typer.Option(..., "--target", "-t",
+                                   help="python, c or markdown (the rule sheet)."),
+        out_dir: Path = typer.Option(Path("."), "--out-dir", "-o",
+                                     help="Directory to write into (created if missing)."),
+        name: str = typer.Option("policy", "--name", "-n",
+                                 help="Base name of the files and of the code's prefix."),
+    ) -> None:
+        """Compile a policy to dependency-free Python, C99, or a Markdown rule sheet."""
+        for path in compile_policy(policy, target, out_dir, name):
+            typer.echo(f"wrote {path}")

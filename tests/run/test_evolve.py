@@ -1,0 +1,134 @@
+"""The evolve loop on the real CartPole-v1: determinism, workers, resume after SIGKILL."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from dtcc.cli import main
+from dtcc.config import load
+from dtcc.evolve import evolve
+from dtcc.workspace import RunDir
+
+TINY = """
+[task]
+env = "CartPole-v1"
+[grammar]
+path = "cartpole_orthogonal.bnf"
+[ge]
+n_p = {n_p}
+genotype_length = 200
+p_c = 0.1
+[fitness]
+episodes = 3
+[test]
+episodes = 5
+[run]
+seed = 7
+generations = {generations}
+out = "{out}"
+"""
+
+
+def _config(tmp_path: Path, n_p: int = 8, generations: int = 3, out: str = "run") -> Path:
+    path = tmp_path / f"{out}.toml"
+    path.write_text(TINY.format(n_p=n_p, generations=generations, out=tmp_path / out))
+    return path
+
+
+def _final(run: Path) -> dict:
+    data = json.loads((run / "checkpoint.json").read_text())
+    return {"ge": data["ge"], "best": data["best"],
+            "log": [row[:-1] for row in data["log"]]}  # wall seconds differ
+
+
+@pytest.mark.e2e
+def test_one_and_two_workers_give_the_same_run(tmp_path: Path) -> None:
+    for workers in (1, 2):
+        assert main(["evolve", str(_config(tmp_path, out=f"w{workers}")), "--workers",
+                     str(workers), "--quiet"]) == 0
+    assert _final(tmp_path / "w1") == _final(tmp_path / "w2")
+    p1 = json.loads((tmp_path / "w1" / "best.policy.json").read_text())
+    p2 = json.loads((tmp_path / "w2" / "best.policy.json").read_text())
+    assert p1["metrics"] == p2["metrics"] and p1["tree"] == p2["tree"]
+
+
+@pytest.mark.e2e
+def test_run_directory_contents(tmp_path: Path) -> None:
+    assert main(["evolve", str(_config(tmp_path)), "--quiet"]) == 0
+    run = tmp_path / "run"
+    assert {p.name for p in run.iterdir()} >= {"config.toml", "log.csv", "checkpoint.json",
+                                              "best.policy.json", "fitness.png"}
+    lines = (run / "log.csv").read_text().splitlines()
+    assert lines[0] == "generation,best,mean,median,valid_share,evaluations,env_steps,seconds"
+    assert len(lines) == 1 + 4  # generation 0 (initial population) + 3
+    assert (run / "fitness.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    policy = json.loads((run / "best.policy.json").read_text())
+    assert policy["format"] == "dtcc.policy/1"
+    assert policy["metrics"]["test_episodes"] == 5
+    assert all(leaf["action"] in (0, 1) for leaf in policy["leaves"].values())
+    # the resolved config.toml reproduces the run's configuration
+    assert load(run / "config.toml").ge == load(_config(tmp_path)).ge
+
+
+@pytest.mark.e2e
+def test_resume_extends_a_finished_run_exactly(tmp_path: Path) -> None:
+    whole = load(_config(tmp_path, generations=4, out="whole"))
+    evolve(whole, RunDir(whole.run.out))
+    short = load(_config(tmp_path, generations=2, out="part"))
+    evolve(short, RunDir(short.run.out))
+    longer = load(_config(tmp_path, generations=4, out="part"))
+    outcome = evolve(longer, RunDir(longer.run.out), resume=True)
+    assert outcome.finished
+    assert _final(tmp_path / "whole") == _final(tmp_path / "part")
+
+
+@pytest.mark.e2e
+def test_sigkill_then_resume_ends_identical(tmp_path: Path) -> None:
+    reference = _config(tmp_path, n_p=16, generations=6, out="ref")
+    assert main(["evolve", str(reference), "--quiet"]) == 0
+    killed = _config(tmp_path, n_p=16, generations=6, out="killed")
+    cmd = [sys.executable, "-m", "dtcc.cli", "evolve", str(killed), "--quiet"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    checkpoint = tmp_path / "killed" / "checkpoint.json"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None:
+        if checkpoint.exists() and len(json.loads(checkpoint.read_text())["log"]) >= 2:
+            break
+        time.sleep(0.01)
+    if proc.poll() is not None:
+        pytest.skip("the run finished before it could be killed")
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    generations_done = len(json.loads(checkpoint.read_text())["log"])
+    assert generations_done < 7
+    assert main(["evolve", str(killed), "--resume", "--quiet"]) == 0
+    assert _final(tmp_path / "ref") == _final(tmp_path / "killed")
+    ref = json.loads((tmp_path / "ref" / "best.policy.json").read_text())
+    res = json.loads((tmp_path / "killed" / "best.policy.json").read_text())
+    assert ref["metrics"] == res["metrics"]
+
+
+@pytest.mark.e2e
+def test_ctrl_c_finishes_the_generation_and_exits_cleanly(tmp_path: Path) -> None:
+    config = _config(tmp_path, n_p=16, generations=50, out="int")
+    cmd = [sys.executable, "-m", "dtcc.cli", "evolve", str(config), "--quiet"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    checkpoint = tmp_path / "int" / "checkpoint.json"
+    deadline = time.monotonic() + 120
+    while not checkpoint.exists() and time.monotonic() < deadline:
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "--resume" in err and "Traceback" not in err
+    data = json.loads(checkpoint.read_text())
+    assert 1 <= len(data["log"]) < 51
+    assert main(["evolve", str(config), "--resume", "--generations", str(len(data["log"])),
+                 "--quiet"]) == 0
+    assert (tmp_path / "int" / "best.policy.json").exists()

@@ -21,10 +21,14 @@ as one formula ``if(test, then, else)``:
 Reproduced published values (see ``tests/test_metrics.py``): an orthogonal split costs exactly
 17.8, so the thesis' orthogonal trees (CartPole 35.6 = 2 splits, MountainCar 106.8 = 6 splits,
 MountainCarContinuous 17.8 = 1 split, the simplified DDT of [129] 53.4 = 3 splits) and the
-one-split oblique CartPole tree over 4 inputs (24.1) come out exactly. The oblique LunarLander
-values (86.9, 118.9, 94.7) cannot be reproduced with these rules from the structure the text
-gives (five 8-weight splits would give 156.5 for the chapter-4 tree); the figures they were
-computed on are not in the text, and the test documents the gap.
+one-split oblique CartPole tree over 4 inputs (24.1) come out exactly. Chapter 4's oblique
+LunarLanderContinuous tree (Table 4.5, 94.7; five 8-weight splits, six leaves, section 4.4.2)
+comes out at 156.5 with these rules; 94.7 is what one gets counting each dot product as ONE
+arithmetic operation on two operands (w, x) and each 2-component continuous leaf as two
+operands, a reading CartPole's 24.1 rules out, so chapter 4 counted differently. The
+chapter-3 LunarLander (86.9, 118.9) and oblique MountainCar (46.8) trees are only in figures
+that the text does not carry; the DDT of [129] (89.2) is 0.2 (one operand) above five
+orthogonal splits. ``tests/test_metrics.py`` pins each of these readings.
 """
 
 from __future__ import annotations

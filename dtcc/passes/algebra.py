@@ -25,10 +25,10 @@ Contract:
 - NaN: no condition is ever negated (``a < b`` never becomes ``not (a >= b)``), so a NaN in a
   variable the rewritten condition reads still sends the input ``else``. A condition whose
   variables all cancel (``x[0] - x[0] < 1``) is kept as written, so an all-NaN observation
-  still goes ``else`` everywhere. The one documented difference: a variable whose only term
-  has weight exactly 0 (``0*x[3]``) is no longer read, so a NaN or ±inf in it alone no longer
-  forces ``else`` (the thesis' oblique grammars produce such weights; inputs inside the
-  task's bounds are finite).
+  still goes ``else`` everywhere. The one documented difference: a variable whose terms have
+  weight exactly 0 or cancel (``0*x[3]``, ``x[1] - x[1]`` next to other variables) is no
+  longer read, so a NaN or ±inf in it alone no longer forces ``else`` (the thesis' oblique
+  grammars produce such weights; inputs inside the task's bounds are finite).
 - Non-linear conditions and those with calls are only folded, never rearranged.
 """
 

@@ -23,7 +23,9 @@ the DESIGN's task bounds, where observations are finite numbers, never NaN. Unde
 - a NaN input takes ``else`` at every ordered test, so a NaN may reach a branch the proof
   calls impossible; NaN observations are outside the contract.
 
-With ``bounds=None`` only the path's own tests constrain the inputs.
+A test that reads no input (``0.1 + 0.2 > 0.3``, ``1/0 > 1``) is evaluated with the
+reference interpreter, so it is decided exactly as at run time. With ``bounds=None`` only
+the path's own tests constrain the inputs.
 """
 
 from __future__ import annotations

@@ -70,7 +70,7 @@ def learning_episode(step: EnvStep, first_obs: Any, tree: TreeFn, tables: LeafTa
     buffer, position, size = uniforms.buffer, uniforms.position, len(uniforms.buffer)
     leaf = tree(tuple(first_obs.tolist()))
     total, steps = 0.0, 0
-    while True:
+    while True:  # one environment step per iteration; every name is a local
         row = q[leaf]
         if position == size:
             buffer, position, size = uniforms.refill(), 0, len(uniforms.buffer)
@@ -87,8 +87,7 @@ def learning_episode(step: EnvStep, first_obs: Any, tree: TreeFn, tables: LeafTa
         steps += 1
         nxt = tree(tuple(obs.tolist()))
         counts = visits[leaf]
-        n = counts[action] + 1
-        counts[action] = n
+        n = counts[action] = counts[action] + 1
         if terminated and stop_bootstrap:
             target = reward
         else:

@@ -27,6 +27,7 @@ from dtcc.rl.episodes import (
     generator,
     greedy_episode,
     learning_episode,
+    seed_sequence,
 )
 from dtcc.rl.qlearning import LeafTables, QParams, UniformStream, epsilon_at, greedy
 from dtcc.tasks import TaskSpec, feature_stage
@@ -200,6 +201,7 @@ class Evaluator:
         params, es, n_actions = self.qparams, self.early_stopping, self.task.n_actions
         fn = self._tree_fn(tree)
         forced = _fixed_actions(tree, n_actions, -1)
+        seed = seed_sequence(seed)  # built once: both streams branch from it
         rng = generator(seed, "q")
         tables = LeafTables.create(len(forced), n_actions, params, rng)
         uniforms = UniformStream(rng)

@@ -121,10 +121,11 @@ def test_structure_of_the_orthogonal_cartpole_grammar() -> None:
         "<comp_op>(x[2], <const_theta>)", "<comp_op>(x[3], <const_omega>)",
     ]
     assert [a.text() for a in grammar.rules["action"].choices] == ["leaf", "<if>"]
-    assert grammar.map([0, 0, 1, 0, 3, 0, 0]) is not None
-    assert grammar.map([0, 0, 1, 0, 3, 0, 0]).phenotype == (  # type: ignore[union-attr]
-        "if gt(x[0], -3.3) then leaf else leaf"
-    )
+    # <start>, <if>, <condition> 0 -> x[0], <comp_op> 1 -> gt, <const_x> 3 -> -4.8 + 3 * 0.5
+    mapped = grammar.map([0, 0, 0, 1, 3, 0, 0])
+    assert mapped is not None
+    assert mapped.phenotype == "if gt(x[0], -3.3) then leaf else leaf"
+    assert mapped.used == 7
 
 
 def test_tabular_classifier_ops_and_outputs() -> None:

@@ -22,6 +22,7 @@ import json
 import platform
 import statistics
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -77,7 +78,7 @@ else:
 """The tree as the original code's phenotype becomes after its leaf substitution."""
 
 
-class RecordActions(gymnasium.Wrapper):  # type: ignore[misc]
+class RecordActions(gymnasium.Wrapper):
     """Records the actions of each episode, so (a) can replay exactly what (b) did."""
 
     def __init__(self, env: Any) -> None:
@@ -153,7 +154,7 @@ class ThesisTree:
 def bare(env: Any, seeds: list[int], actions: list[list[int]]) -> tuple[float, int]:
     reset, step = env.reset, env.step
     start = CLOCK()
-    for env_seed, episode in zip(seeds, actions):
+    for env_seed, episode in zip(seeds, actions, strict=True):
         reset(seed=env_seed)
         for action in episode:
             step(action)
@@ -206,9 +207,12 @@ def main() -> None:
     samples: dict[str, list[float]] = {"bare": [], "dtcc": [], "thesis": []}
     steps: dict[str, int] = {}
     for _ in range(args.repeats):
-        for name, run in (("bare", lambda: bare(env, seeds, actions)),
-                          ("dtcc", lambda: dtcc_loop(evaluator, tree, args.seed)),
-                          ("thesis", lambda: thesis_loop(env, seeds, args.seed))):
+        runs: tuple[tuple[str, Callable[[], tuple[float, int]]], ...] = (
+            ("bare", lambda: bare(env, seeds, actions)),
+            ("dtcc", lambda: dtcc_loop(evaluator, tree, args.seed)),
+            ("thesis", lambda: thesis_loop(env, seeds, args.seed)),
+        )
+        for name, run in runs:
             seconds, n = run()
             samples[name].append(seconds / n * 1e6)
             steps[name] = n

@@ -64,6 +64,39 @@ def baseline_map(
     return phenotype, used
 
 
+def check_identical(
+    grammar: Grammar, rules: dict[str, list[str]], genotypes: list[list[int]]
+) -> int:
+    """Assert both mappers agree on every genotype; return how many are valid."""
+    valid = 0
+    for genotype in genotypes:
+        mine, ref = grammar.map(genotype), baseline_map(rules, grammar.start, genotype)
+        assert (mine is None) == (ref is None), "validity differs"
+        if mine is not None and ref is not None:
+            assert (mine.phenotype, mine.used) == ref, "phenotypes differ"
+            valid += 1
+    return valid
+
+
+def measure(
+    grammar: Grammar,
+    rules: dict[str, list[str]],
+    genotypes: list[list[int]],
+    repeats: int,
+    seconds: float,
+) -> tuple[list[float], list[float]]:
+    """Alternate the two mappers, at least 5 repeats, more while within ``seconds``."""
+    ours: list[float] = []
+    theirs: list[float] = []
+    began = time.perf_counter()
+    while len(ours) < max(5, repeats):
+        ours.append(_time(lambda: [grammar.map(g) for g in genotypes]))
+        theirs.append(_time(lambda: [baseline_map(rules, grammar.start, g) for g in genotypes]))
+        if len(ours) >= 5 and time.perf_counter() - began > seconds:
+            break
+    return ours, theirs
+
+
 def _time(fn: Callable[[], object]) -> float:
     begin = time.perf_counter()
     fn()
@@ -85,23 +118,8 @@ def main(argv: list[str] | None = None) -> int:
     rules = baseline_grammar(grammar)
     rng = np.random.default_rng(np.random.SeedSequence(args.seed))
     genotypes = [g.tolist() for g in rng.integers(0, 40000, size=(args.n, args.length))]
-
-    ours = [grammar.map(g) for g in genotypes]
-    theirs = [baseline_map(rules, grammar.start, g) for g in genotypes]
-    for mine, ref in zip(ours, theirs, strict=True):
-        assert (mine is None) == (ref is None), "validity differs"
-        if mine is not None and ref is not None:
-            assert (mine.phenotype, mine.used) == ref, "phenotypes differ"
-    valid = sum(m is not None for m in ours)
-
-    dtcc_times: list[float] = []
-    base_times: list[float] = []
-    began = time.perf_counter()
-    while len(dtcc_times) < max(5, args.repeats):
-        dtcc_times.append(_time(lambda: [grammar.map(g) for g in genotypes]))
-        base_times.append(_time(lambda: [baseline_map(rules, grammar.start, g) for g in genotypes]))
-        if len(dtcc_times) >= 5 and time.perf_counter() - began > args.seconds:
-            break
+    valid = check_identical(grammar, rules, genotypes)
+    dtcc_times, base_times = measure(grammar, rules, genotypes, args.repeats, args.seconds)
 
     dtcc_rate = args.n / statistics.median(dtcc_times)
     base_rate = args.n / statistics.median(base_times)

@@ -50,5 +50,6 @@ def ensure_writable_dir(path: str | os.PathLike[str]) -> Path:
         probe = tempfile.NamedTemporaryFile(dir=directory, prefix=".probe.", delete=True)
         probe.close()
     except OSError as exc:
-        raise DtccError(str(directory), f"output directory is not writable ({exc.strerror})")
+        raise DtccError(str(directory),
+                        f"output directory is not writable ({exc.strerror})") from None
     return directory

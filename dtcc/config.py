@@ -151,7 +151,8 @@ def _coerce(value: Any, tp: Any, where: str) -> Any:
         if inner is None and len(args) != len(value):
             raise ConfigError(where, f"expected {len(args)} items, got {len(value)}")
         kinds = [inner] * len(value) if inner is not None else list(args)
-        return tuple(_coerce(v, k, f"{where}[{i}]") for i, (v, k) in enumerate(zip(value, kinds)))
+        pairs = enumerate(zip(value, kinds, strict=True))
+        return tuple(_coerce(v, k, f"{where}[{i}]") for i, (v, k) in pairs)
     return _coerce_scalar(value, tp, where)
 
 
@@ -203,7 +204,8 @@ def from_dict(data: dict[str, Any], base_dir: str = ".", source: str = "config")
     """Build a validated ``RunConfig`` from parsed TOML data."""
     for key in data:
         if key not in _SECTIONS:
-            raise ConfigError(f"{source}: {key}", f"unknown section (known: {', '.join(_SECTIONS)})")
+            known = ", ".join(_SECTIONS)
+            raise ConfigError(f"{source}: {key}", f"unknown section (known: {known})")
     hints = typing.get_type_hints(RunConfig)
     sections = {
         name: _build(hints[name], data.get(name, {}), f"{source}: {name}") for name in _SECTIONS

@@ -15,7 +15,6 @@ import statistics
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from pathlib import Path
 from types import FrameType
 from typing import Any
 
@@ -27,6 +26,7 @@ from dtcc.ge import GrammaticalEvolution
 from dtcc.grammar import Grammar
 from dtcc.ir import parse
 from dtcc.ir.nodes import Tree
+from dtcc.ir.program import Features
 from dtcc.parallel import make_executor, map_jobs
 from dtcc.rl import INVALID_FITNESS, EarlyStopping, Evaluator, TrainResult
 from dtcc.tasks import TaskSpec
@@ -62,9 +62,8 @@ class FitnessWorker:
 
     def __init__(self, config: RunConfig) -> None:
         task = task_for(config)
-        early = EarlyStopping(config.fitness.early_stopping) if config.fitness.early_stopping else None
-        from dtcc.ir.program import Features
-
+        delta = config.fitness.early_stopping
+        early = EarlyStopping(delta) if delta else None
         self._evaluator = Evaluator(task, config.qlearning, config.fitness.episodes, early,
                                     Features(config.task.features))
 
@@ -224,9 +223,11 @@ def _generation(ge: GrammaticalEvolution, mapper: _Mapper, executor: Any, config
     if ge.awaiting_fitness:
         genotypes = ge.pending()
     else:
-        genotypes = ge.ask(np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(_GE, index))))
+        rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(_GE, index)))
+        genotypes = ge.ask(rng)
     mapped = [mapper(g) for g in genotypes]
-    jobs = [Job(m[1] if m else None, np.random.SeedSequence(seed, spawn_key=(_INDIVIDUAL, index, i)))
+    jobs = [Job(m[1] if m else None,
+                np.random.SeedSequence(seed, spawn_key=(_INDIVIDUAL, index, i)))
             for i, m in enumerate(mapped)]
     results: list[Evaluation] = map_jobs(executor, jobs, on_result=reporter.evaluated)
     ge.tell([r.fitness for r in results])

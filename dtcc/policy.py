@@ -235,8 +235,8 @@ def _read_leaves(r: _Reader, value: Any, program: Program) -> dict[int, LeafStat
 
 def _check_leaf(r: _Reader, where: str, stats: LeafStats, leaf: Leaf) -> None:
     if isinstance(leaf.output, Action) and stats.action not in (None, leaf.output.k):
-        raise r.fail(f"{where}.action",
-                     f"says {stats.action} but the tree's leaf {leaf.id} is action({leaf.output.k})")
+        raise r.fail(f"{where}.action", f"says {stats.action} but the tree's leaf {leaf.id} "
+                                        f"is action({leaf.output.k})")
     if stats.visits and len(stats.visits) != len(stats.q):
         raise r.fail(f"{where}.visits", "must have one count per Q-value")
 

@@ -140,7 +140,8 @@ class RunDir:
         try:
             data = json.loads(self.checkpoint.read_text(encoding="utf-8"))
         except FileNotFoundError:
-            raise DtccError(where, "no checkpoint to resume (start the run without --resume)")
+            raise DtccError(where, "no checkpoint to resume (start the run without --resume)"
+                            ) from None
         except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
             raise DtccError(where, f"corrupted checkpoint ({exc})") from None
         return _read_checkpoint(data, self.stamp, where)
@@ -155,8 +156,8 @@ def _read_checkpoint(data: Any, fingerprint: str, where: str) -> Checkpoint:
         raise DtccError(where, "was written by a different configuration; resume with the "
                         "run's own config.toml")
     try:
-        rows = tuple(LogRow(int(r[0]), *(float(v) for v in r[1:5]), int(r[5]), int(r[6]),
-                            float(r[7])) for r in data["log"])
+        rows = tuple(LogRow(int(r[0]), float(r[1]), float(r[2]), float(r[3]), float(r[4]),
+                            int(r[5]), int(r[6]), float(r[7])) for r in data["log"])
         if any(len(r) != len(LOG_COLUMNS) for r in data["log"]):
             raise ValueError("log row of the wrong length")
         best = None if data["best"] is None else Best.from_json(data["best"])

@@ -7,6 +7,7 @@ bad name, target or policy leaves the output directory exactly as it was.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Annotated
 
 import typer
 
@@ -38,13 +39,14 @@ def register(app: typer.Typer) -> None:
 
     @app.command("compile")
     def compile_command(
-        policy: Path = typer.Argument(..., help="The *.policy.json file to compile."),
-        target: str = typer.Option(..., "--target", "-t",
-                                   help="python, c or markdown (the rule sheet)."),
-        out_dir: Path = typer.Option(Path("."), "--out-dir", "-o",
-                                     help="Directory to write into (created if missing)."),
-        name: str = typer.Option("policy", "--name", "-n",
-                                 help="Base name of the files and of the code's prefix."),
+        policy: Annotated[Path, typer.Argument(metavar="POLICY",
+                                                   help="The *.policy.json file to compile.")],
+        target: Annotated[str, typer.Option("--target", "-t",
+                                            help="python, c or markdown (the rule sheet).")],
+        out_dir: Annotated[Path, typer.Option(
+            "--out-dir", "-o", help="Directory to write into (created if missing).")] = Path("."),
+        name: Annotated[str, typer.Option(
+            "--name", "-n", help="Base name of the files and of the code's prefix.")] = "policy",
     ) -> None:
         """Compile a policy to dependency-free Python, C99, or a Markdown rule sheet."""
         for path in compile_policy(policy, target, out_dir, name):

@@ -92,7 +92,7 @@ def sample(
         20, "--max-depth", min=1, help="Derivation depth bound (soft if the grammar needs more)."
     ),
 ) -> None:
-    """Print random valid phenotypes, one per line (line breaks inside are shown as \\n).
+    """Print random valid phenotypes, one per line (inner line breaks are shown escaped).
 
     Each phenotype has its own child of ``SeedSequence(seed)``, so the first k lines are
     the same whatever ``-n`` is.

@@ -57,7 +57,7 @@ def inspect(
 
 
 def _load(policy: Path | None, expr: str | None) -> tuple[Tree, Sequence[str] | None]:
-    """The tree to show and the input names to show it with."""
+    """The tree to show and the task's input names (``None`` for DSL text: ``x[i]``)."""
     if (policy is None) == (expr is None):
         raise DtccError("inspect", "give either a POLICY file or --expr TEXT")
     if expr is not None:

@@ -20,6 +20,7 @@ from dtcc.emit.common import (
     metric_rows,
     minmax_text,
     nest,
+    rules_heading,
     version,
 )
 from dtcc.emit.exprs import Used, c_compare
@@ -38,9 +39,9 @@ def _bounds(spec: InputSpec) -> str:
     return f"{format_float(spec.low)} .. {format_float(spec.high)}"
 
 
-def _locals(program: Program) -> tuple[list[str], dict[int, str]]:
+def _locals(program: Program, reserved: frozenset[str]) -> tuple[list[str], dict[int, str]]:
     """``const double`` lines for the inputs the tree reads, and each tree input's name."""
-    namer = Namer(C_RESERVED | {s.name for s in program.inputs})
+    namer = Namer(reserved | {s.name for s in program.inputs})
     lines: list[str] = []
     names: dict[int, str] = {}
     for i in sorted(tree_vars(program.tree)):
@@ -76,8 +77,7 @@ def _leaf(program: Program, names: list[str]) -> Any:
 def _comment_block(policy: Policy, program: Program) -> list[str]:
     rules = to_text(program.tree, indent=True, names=[s.name for s in program.inputs])
     metrics = "; ".join(f"{label} {value}" for label, value in metric_rows(policy, program))
-    lines = ["Rules (dtcc policy DSL, inputs after the feature stage "
-             f"'{c_comment(program.features.kind)}'):", ""]
+    lines = [rules_heading(program), ""]
     for line in rules.splitlines():
         body = line.lstrip(" ")
         lines.append("    " + line[: len(line) - len(body)] + c_comment(body))
@@ -113,9 +113,12 @@ def emit_c(policy: Policy, program: Program, name: str) -> dict[str, str]:
         DtccError: ``name`` or a used input name cannot be a C identifier here.
     """
     check_identifier(name, "--name", C_RESERVED, "C")
+    interface = _interface(program, name)
+    generated = frozenset(v for k, v in interface.items() if k.endswith(("_macro", "_array")))
+    reserved = C_RESERVED | generated | {interface["act"], interface["guard"]}
     for i in tree_vars(program.tree):
-        check_identifier(program.inputs[i].name, f"task.inputs[{i}].name", C_RESERVED, "C")
-    local_lines, var_names = _locals(program)
+        check_identifier(program.inputs[i].name, f"task.inputs[{i}].name", reserved, "C")
+    local_lines, var_names = _locals(program, reserved)
     used = Used()
     body = nest(program.tree, C_SYNTAX,
                 lambda test: c_compare(test, var_names.__getitem__, used),
@@ -130,7 +133,7 @@ def emit_c(policy: Policy, program: Program, name: str) -> dict[str, str]:
         "locals": local_lines, "body": body, "uses_obs": bool(local_lines),
         "math": "math" in used.names, "min": "dtcc_min" in used.names,
         "max": "dtcc_max" in used.names,
-        **_interface(program, name),
+        **interface,
     }
     env = environment()
     return {f"{name}.h": env.get_template("c/header.h.j2").render(**context),

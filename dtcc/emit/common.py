@@ -38,8 +38,8 @@ from dtcc.metrics import complexity, depth, leaves, splits
 from dtcc.policy import Policy
 from dtcc.resources import templates_dir
 
-__all__ = ["DASH", "Syntax", "action_names", "environment", "metric_rows", "minmax_text", "nest",
-           "resolve", "version"]
+__all__ = ["DASH", "Syntax", "action_names", "environment", "metric_rows", "minmax_text",
+           "nest", "resolve", "rules_heading", "version"]
 
 DASH = "—"
 
@@ -151,6 +151,13 @@ def _leaves(tree: Tree) -> list[Leaf]:
     from dtcc.ir.walk import leaves as walk_leaves
 
     return walk_leaves(tree)
+
+
+def rules_heading(program: Program) -> str:
+    """The line above the DSL text in code comments; says what names mean under min-max."""
+    if program.features.kind == "minmax":
+        return "Rules (dtcc policy DSL; each name is its scaled input (x - low) / (high - low)):"
+    return "Rules (dtcc policy DSL):"
 
 
 def describe_input(spec: InputSpec) -> str:

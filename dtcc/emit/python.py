@@ -19,6 +19,7 @@ from dtcc.emit.common import (
     metric_rows,
     minmax_text,
     nest,
+    rules_heading,
     version,
 )
 from dtcc.emit.exprs import Used, python_compare
@@ -84,8 +85,7 @@ def _docstring(policy: Policy, program: Program) -> list[str]:
     metrics = "; ".join(f"{label} {value}" for label, value in metric_rows(policy, program))
     lines = [f"{one_line(program.task_id) or 'Decision-tree'} policy, compiled by dtcc "
              f"{version()}.", "", "Do not edit; recompile from the policy file.", "",
-             "Rules (dtcc policy DSL; inputs after the feature stage "
-             f"{program.features.kind!r}):", ""]
+             rules_heading(program), ""]
     lines += ["    " + line for line in rules.splitlines()]
     lines += ["", *textwrap.wrap(f"Metrics: {metrics}.", 88), "",
               "NaN inputs: a comparison with NaN is false (IEEE), so NaN takes the else branch",

@@ -6,13 +6,14 @@ points at the place in the file where a reader can fix it.
 
 from __future__ import annotations
 
+import heapq
 import math
 from collections.abc import Mapping as AbcMapping
 
 import numpy as np
 
 from dtcc.errors import GrammarError
-from dtcc.grammar.model import Grid, GrammarWarning, Listed, NonTerminal, Rule
+from dtcc.grammar.model import GrammarWarning, Grid, Listed, NonTerminal, Rule
 
 __all__ = ["check_rules", "expected_codons", "min_depths", "reachable", "warnings_for"]
 
@@ -63,27 +64,41 @@ def _opens_line(lines: list[str], ref: NonTerminal) -> bool:
 def min_depths(table: AbcMapping[str, Rule]) -> dict[str, float]:
     """Minimum derivation-tree depth of every rule (``inf`` if it can never terminate).
 
-    A terminal-only alternative has depth 1; an alternative has depth one more than its
-    deepest reference.  Iterating to the fixed point is Bellman-Ford on the rule graph.
+    A terminal-only alternative has depth 1; an alternative is one deeper than its deepest
+    reference.  Knuth's generalisation of Dijkstra settles rules shallowest first: an
+    alternative is priced once all its references are settled, so the cost stays
+    O(symbols · log) however long the rule chains are.
     """
     depth: dict[str, float] = {rule: math.inf for rule in table}
-    changed = True
-    while changed:
-        changed = False
-        for rule in table.values():
-            best = depth[rule.name]
-            for segment in rule.choices.segments:
-                if isinstance(segment, Grid):
-                    best = min(best, 1.0)
-                    continue
-                for alternative in segment.alternatives:
-                    height = 1 + max(
-                        (depth[ref.name] for ref in alternative.nonterminals), default=0.0
-                    )
-                    best = min(best, height)
-            if best < depth[rule.name]:
-                depth[rule.name] = best
-                changed = True
+    waiting: list[int] = []  # unsettled references left, per alternative
+    owner: list[str] = []
+    children: list[tuple[str, ...]] = []
+    users: dict[str, list[int]] = {rule: [] for rule in table}
+    heap: list[tuple[int, str]] = []
+    for rule in table.values():
+        if any(isinstance(s, Grid) for s in rule.choices.segments):
+            heap.append((1, rule.name))
+        for alternative in rule.choices.listed:
+            refs = tuple(ref.name for ref in alternative.nonterminals)
+            if not refs:
+                heap.append((1, rule.name))
+                continue
+            for ref in refs:
+                users[ref].append(len(owner))
+            waiting.append(len(refs))
+            owner.append(rule.name)
+            children.append(refs)
+    heapq.heapify(heap)
+    while heap:
+        height, rule_name = heapq.heappop(heap)
+        if not math.isinf(depth[rule_name]):
+            continue
+        depth[rule_name] = height
+        for alt in users[rule_name]:
+            waiting[alt] -= 1
+            if waiting[alt] == 0:
+                price = 1 + max(int(depth[ref]) for ref in children[alt])
+                heapq.heappush(heap, (price, owner[alt]))
     return depth
 
 

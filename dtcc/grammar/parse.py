@@ -110,7 +110,7 @@ def _syntax_error(exc: UnexpectedInput, text: str, name: str) -> GrammarError:
             _parser().parse, _EXAMPLES, token_type_match_fallback=True, use_accepts=True
         )
         label = found if isinstance(found, str) else "unexpected input"
-    exc.pos_in_stream = pos
+    exc.pos_in_stream = pos  # type: ignore[assignment]  # Lark's stub says None
     context = exc.get_context(text, span=40).splitlines()
     near = context[0].strip() if context and context[0].strip() else ""
     line, column = _line_col(text, pos)

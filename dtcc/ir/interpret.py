@@ -10,13 +10,26 @@ NaN is false, so a NaN input takes the ``else`` branch, except ``!=``, which is 
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from typing import Protocol, SupportsFloat
 
 from dtcc.errors import IRError
 from dtcc.ir.nodes import BinOp, Call, Compare, Const, Expr, Leaf, Neg, Split, Tree, Var
 from dtcc.ir.semantics import div, fmax, fmin
 
-__all__ = ["evaluate", "interpret", "test"]
+__all__ = ["Observation", "evaluate", "interpret", "test"]
+
+
+class Observation(Protocol):
+    """A sequence of numbers: a tuple or list of floats, or a 1-d numpy array.
+
+    Spelled as a protocol because numpy arrays are not ``Sequence``s to the type checker,
+    and the RL loop hands gymnasium's arrays straight to the interpreter.
+    """
+
+    def __len__(self) -> int: ...
+
+    def __iter__(self) -> Iterator[SupportsFloat]: ...
 
 
 def _read(values: Sequence[float], index: int) -> float:
@@ -84,13 +97,13 @@ def _test(compare: Compare, values: Sequence[float]) -> bool:
             raise IRError(f"unknown comparison operator {compare.op!r}")
 
 
-def _floats(observation: Sequence[float]) -> tuple[float, ...]:
+def _floats(observation: Observation) -> tuple[float, ...]:
     # Python floats, whatever came in: numpy scalars would warn instead of following div's
     # IEEE rules, and ints would make "/" exact where every target rounds.
     return tuple(float(v) for v in observation)
 
 
-def evaluate(expr: Expr, observation: Sequence[float]) -> float:
+def evaluate(expr: Expr, observation: Observation) -> float:
     """The value of a real expression, ``x[i]`` being ``observation[i]``.
 
     Raises:
@@ -99,7 +112,7 @@ def evaluate(expr: Expr, observation: Sequence[float]) -> float:
     return _evaluate(expr, _floats(observation))
 
 
-def test(compare: Compare, observation: Sequence[float]) -> bool:
+def test(compare: Compare, observation: Observation) -> bool:
     """The truth of a comparison (IEEE: false with a NaN operand, except for ``!=``)."""
     return _test(compare, _floats(observation))
 
@@ -107,7 +120,7 @@ def test(compare: Compare, observation: Sequence[float]) -> bool:
 test.__test__ = False  # type: ignore[attr-defined]  # not a pytest test when imported
 
 
-def interpret(tree: Tree, observation: Sequence[float]) -> Leaf:
+def interpret(tree: Tree, observation: Observation) -> Leaf:
     """The leaf that fires for ``observation``: the decision every target must reproduce.
 
     A loop, not a recursion, so trees of any depth are fine.

@@ -37,7 +37,7 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 
-from dtcc.ir.nodes import BinOp, Call, Compare, Const, Expr, Leaf, Neg, Split, Tree, Var
+from dtcc.ir.nodes import Action, BinOp, Call, Compare, Const, Expr, Leaf, Neg, Split, Tree, Var
 from dtcc.ir.semantics import div, fmax, fmin
 from dtcc.ir.walk import number_leaves
 from dtcc.metrics import counts
@@ -49,6 +49,7 @@ _FLIP = {"<": ">", "<=": ">=", ">": "<", ">=": "<=", "==": "==", "!=": "!="}
 # Round the right-hand constant up for < and >=, down for <= and >, so that for every double
 # x the float test agrees with the exact one: x < q  <=>  x < ceil(q), x <= q <=> x <= floor(q).
 _ROUND_UP = {"<": True, ">=": True, "<=": False, ">": False}
+_PROBE = Leaf(0, Action(0))
 
 
 def algebra(tree: Tree) -> Tree:
@@ -67,7 +68,8 @@ def _tree(node: Tree) -> Tree:
 
 
 def _cost(test: Compare) -> float:
-    return counts(test).m
+    """M of the test where it sits: under an if-then-else, which makes it composed."""
+    return counts(Split(test, _PROBE, _PROBE)).m
 
 
 def _condition(test: Compare) -> Compare:

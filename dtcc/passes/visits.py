@@ -49,7 +49,7 @@ def visits(tree: Tree, task: TaskSpec, episodes: int, seed: int,
     new_leaves = leaves(pruned)
     if len(new_leaves) != len(kept):  # only when nothing was visited at all
         return pruned, {leaf.id: 0.0 for leaf in new_leaves}
-    return pruned, {leaf.id: count / total for leaf, count in zip(new_leaves, kept)}
+    return pruned, {leaf.id: count / total for leaf, count in zip(new_leaves, kept, strict=True)}
 
 
 def _leaf_counts(tree: Tree, leaf_visits: Mapping[int, int]) -> list[int]:

@@ -7,12 +7,11 @@ environment constructions. ``train`` and ``evaluate_greedy`` are one-shot conven
 
 from __future__ import annotations
 
-import math
 import statistics
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from types import TracebackType
-from typing import Any, Final, Literal
+from typing import Final, Literal
 
 import numpy as np
 
@@ -54,9 +53,11 @@ class EarlyStopping:
 
     def __post_init__(self) -> None:
         if isinstance(self.delta, bool) or not isinstance(self.delta, int) or self.delta < 1:
-            raise ConfigError("early_stopping.delta", f"must be an integer >= 1, got {self.delta!r}")
+            raise ConfigError("early_stopping.delta",
+                              f"must be an integer >= 1, got {self.delta!r}")
         if self.score not in ("window", "all"):
-            raise ConfigError("early_stopping.score", f"must be 'window' or 'all', got {self.score!r}")
+            raise ConfigError("early_stopping.score",
+                              f"must be 'window' or 'all', got {self.score!r}")
 
     def should_stop(self, returns: Sequence[float]) -> bool:
         """Whether training stops after these returns (checked at 2Δ, 3Δ, … episodes)."""

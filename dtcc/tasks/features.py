@@ -31,7 +31,7 @@ def minmax_bounds(task: TaskSpec) -> tuple[tuple[float, float], ...]:
         ConfigError: An input has no finite range (neither bounds nor a thesis range), so
             min-max normalisation would divide by infinity.
     """
-    for spec, (low, high) in zip(task.inputs, task.scales):
+    for spec, (low, high) in zip(task.inputs, task.scales, strict=True):
         if not (math.isfinite(low) and math.isfinite(high)) or high <= low:
             raise ConfigError(
                 "features", f"minmax: input {spec.name!r} of {task.id} has no finite range "
@@ -55,7 +55,7 @@ def feature_stage(task: TaskSpec, features: Features | None = None) -> FeatureSt
     pairs = tuple((low, high - low) for low, high in minmax_bounds(task))
 
     def minmax(obs: tuple[float, ...]) -> tuple[float, ...]:
-        return tuple([(x - low) / span for x, (low, span) in zip(obs, pairs)])
+        return tuple([(x - low) / span for x, (low, span) in zip(obs, pairs, strict=True)])
 
     return minmax
 
@@ -70,4 +70,4 @@ def program_inputs(task: TaskSpec, features: Features | None = None) -> tuple[In
     if features is None or features.kind != "minmax":
         return task.inputs
     return tuple(InputSpec(s.name, s.label, s.unit, low, high)
-                 for s, (low, high) in zip(task.inputs, minmax_bounds(task)))
+                 for s, (low, high) in zip(task.inputs, minmax_bounds(task), strict=True))

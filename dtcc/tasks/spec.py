@@ -200,9 +200,10 @@ def _generic(task_id: str, kwargs: Mapping[str, Any]) -> TaskSpec:
     if not isinstance(obs_space, box) or len(obs_space.shape) != 1:
         raise DtccError(f"task {task_id}",
                         f"observation space {obs_space} is not a flat Box; dtcc needs a vector")
+    lows, highs = obs_space.low.tolist(), obs_space.high.tolist()
     inputs = tuple(
         InputSpec(f"x{i}", f"observation {i}", "", _bound(lo), _bound(hi))
-        for i, (lo, hi) in enumerate(zip(obs_space.low.tolist(), obs_space.high.tolist()))
+        for i, (lo, hi) in enumerate(zip(lows, highs, strict=True))
     )
     if isinstance(act_space, gymnasium.spaces.Discrete):
         actions, kind = tuple(f"a{i}" for i in range(int(act_space.n))), "discrete"

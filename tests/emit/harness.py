@@ -155,12 +155,15 @@ def run_python(policy: Policy, rows: Sequence[tuple[float, ...]],
 
 def c_driver(kind: str) -> str:
     """A C99 main that reads hex floats with strtod and prints answers exactly (%a)."""
-    call = {
-        "continuous": ("double out[POLICY_N_OUTPUTS];\n        int j;\n        policy_act(obs, out);"
-                       "\n        for (j = 0; j < POLICY_N_OUTPUTS; j++) "
-                       "printf(j ? \" %a\" : \"%a\", out[j]);\n        printf(\"\\n\");"),
-        "regression": 'printf("%a\\n", policy_act(obs));',
-    }.get(kind, 'printf("%d\\n", policy_act(obs));')
+    continuous = """double out[POLICY_N_OUTPUTS];
+        int j;
+        policy_act(obs, out);
+        for (j = 0; j < POLICY_N_OUTPUTS; j++) {
+            printf(j ? " %a" : "%a", out[j]);
+        }
+        printf("\\n");"""
+    call = {"continuous": continuous, "regression": 'printf("%a\\n", policy_act(obs));'}.get(
+        kind, 'printf("%d\\n", policy_act(obs));')
     return f"""#include <stdio.h>
 #include <stdlib.h>
 #include "policy.h"

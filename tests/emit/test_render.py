@@ -12,6 +12,7 @@ from dtcc.emit.names import c_string
 from dtcc.errors import DtccError
 from dtcc.ir.nodes import Action, BinOp, Compare, Const, Leaf, Learned, Slot, Split, Var
 from dtcc.ir.program import Features, InputSpec, Outputs, Program
+from dtcc.ir.walk import number_leaves
 from dtcc.policy import LeafStats, Policy
 from tests.emit import policies
 
@@ -41,8 +42,8 @@ def test_file_names_follow_the_name(target: str) -> None:
 
 @pytest.mark.parametrize(("target", "name"), [
     ("python", "class"), ("python", "1policy"), ("python", "my-policy"), ("python", "act"),
-    ("python", "__init__"), ("c", "int"), ("c", "_policy"), ("c", "policy name"),
-    ("c", "while"), ("markdown", "a/b"),
+    ("python", "__init__"), ("python", "collections"), ("c", "int"), ("c", "_policy"),
+    ("c", "policy name"), ("c", "while"), ("markdown", "a/b"),
 ])
 def test_bad_names_are_refused(target: str, name: str) -> None:
     with pytest.raises(DtccError, match="--name"):
@@ -52,6 +53,7 @@ def test_bad_names_are_refused(target: str, name: str) -> None:
 @pytest.mark.parametrize(("target", "input_name"), [
     ("python", "lambda"), ("python", "float"), ("python", "observation"), ("python", "len"),
     ("c", "double"), ("c", "obs"), ("c", "NAN"), ("c", "_angle"), ("c", "fabs"),
+    ("c", "POLICY_N_INPUTS"), ("c", "policy_act"), ("c", "policy_ACTION_NAMES"),
 ])
 def test_bad_input_names_that_reach_code_are_refused(target: str, input_name: str) -> None:
     policy = with_inputs(policies.cartpole(), "cart_position", "cart_velocity", input_name)
@@ -106,11 +108,9 @@ def test_unknown_feature_stage_is_refused() -> None:
 def test_python_parses_and_compiles(name: str) -> None:
     text = render(policies.ALL[name](), "python")["policy.py"]
     tree = ast.parse(text)
-    imports = {alias.name for node in ast.walk(tree) if isinstance(node, ast.Import | ast.ImportFrom)
-               for alias in node.names}
     imported = {getattr(node, "module", None) or alias.name for node in ast.walk(tree)
                 if isinstance(node, ast.Import | ast.ImportFrom) for alias in node.names}
-    assert imported <= {"math", "sys", "collections.abc"}, imports
+    assert imported <= {"math", "sys", "collections.abc"}, imported
     compile(text, "policy.py", "exec")
 
 
@@ -174,3 +174,14 @@ def test_unresolved_learned_leaf_in_policy_without_table() -> None:
                       outputs=Outputs("discrete", ("x",)))
     with pytest.raises(DtccError, match="unresolved"):
         render(Policy(program=program), "markdown")
+
+
+def test_python_refuses_trees_deeper_than_its_indentation_limit() -> None:
+    tree: Leaf | Split = Leaf(0, Action(0))
+    for _ in range(100):
+        tree = Split(Compare("<", Var(0), Const(0.0)), tree, Leaf(0, Action(1)))
+    program = Program(inputs=(InputSpec("a"),), tree=number_leaves(tree),
+                      outputs=Outputs("discrete", ("n", "y")))
+    with pytest.raises(DtccError, match="indentation limit"):
+        render(Policy(program=program), "python")
+    assert render(Policy(program=program), "c")["policy.c"].count("if (a < 0.0) {") == 100

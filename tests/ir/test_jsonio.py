@@ -97,8 +97,8 @@ def test_ints_are_accepted_as_floats() -> None:
 
 def broken(path: list[Any], value: Any) -> dict[str, Any]:
     """EXAMPLE_JSON with the node at ``path`` replaced by ``value``."""
-    data = json.loads(json.dumps(EXAMPLE_JSON))
-    node = data
+    data: dict[str, Any] = json.loads(json.dumps(EXAMPLE_JSON))
+    node: Any = data
     for step in path[:-1]:
         node = node[step]
     node[path[-1]] = value

@@ -56,7 +56,7 @@ def _reference_train(tree: Tree, task: TaskSpec, params: QParams, n: int, seed: 
             update(tables, leaf, action, float(reward), nxt, terminated, params)
             if params.decay_per == "step":
                 epsilon *= params.epsilon_decay
-            leaf, total, done = nxt, total + reward, terminated or truncated
+            leaf, total, done = nxt, total + float(reward), terminated or truncated
         returns.append(total)
     env.close()
     return returns, tables
@@ -122,7 +122,8 @@ def test_fitness_is_deterministic_and_seed_dependent() -> None:
 
 
 def test_train_and_test_seeds_are_disjoint() -> None:
-    for root in [0, 1, 12345, np.random.SeedSequence(7).spawn(3)[2]]:
+    roots: list[int | np.random.SeedSequence] = [0, 1, 12345, np.random.SeedSequence(7).spawn(3)[2]]
+    for root in roots:
         tr, te = episode_seeds(root, 2000, "train"), episode_seeds(root, 2000, "test")
         assert not set(tr) & set(te)
         assert all(s < 2**63 for s in tr) and all(2**63 <= s < 2**64 for s in te)

@@ -2,6 +2,7 @@ from __future__ import annotations
 
 import math
 
+import gymnasium
 import pytest
 
 from dtcc.errors import ConfigError, DtccError
@@ -15,12 +16,14 @@ def test_builtin_specs_match_the_real_spaces(task_id: str) -> None:
     env = task.make()
     try:
         obs_space, act_space = env.observation_space, env.action_space
+        assert isinstance(obs_space, gymnasium.spaces.Box)
         assert obs_space.shape == (task.n_inputs,)
         if task.output_kind == "discrete":
+            assert isinstance(act_space, gymnasium.spaces.Discrete)
             assert act_space.n == task.n_actions
         else:
             assert act_space.shape == (task.n_actions,)
-        for spec, low, high in zip(task.inputs, obs_space.low, obs_space.high):
+        for spec, low, high in zip(task.inputs, obs_space.low, obs_space.high, strict=True):
             # Bounds are sound: never tighter than the space (infinite where unbounded).
             assert spec.low <= low + 1e-6 and spec.high >= high - 1e-6
             assert spec.name.isidentifier() and spec.label

@@ -31,7 +31,7 @@ class ToyEnv(gymnasium.Env[np.ndarray, np.int64]):
         return obs, float(action), self._t >= 5, False, {}
 
 
-gymnasium.register("DtccToy-v0", entry_point=ToyEnv, max_episode_steps=50)
+gymnasium.register("DtccToy-v0", entry_point="tests.tasks.toy_env:ToyEnv", max_episode_steps=50)
 
 
 class GridEnv(gymnasium.Env[np.int64, np.int64]):
@@ -42,4 +42,4 @@ class GridEnv(gymnasium.Env[np.int64, np.int64]):
         self.action_space = gymnasium.spaces.Discrete(2)
 
 
-gymnasium.register("DtccGrid-v0", entry_point=GridEnv)
+gymnasium.register("DtccGrid-v0", entry_point="tests.tasks.toy_env:GridEnv")

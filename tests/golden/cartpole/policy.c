@@ -1,7 +1,7 @@
 /* CartPole-v1 policy compiled by dtcc 0.1.0
  * Do not edit; recompile from the policy file.
  *
- * Rules (dtcc policy DSL, inputs after the feature stage 'identity'):
+ * Rules (dtcc policy DSL):
  *
  *     if pole_angle < 0.022 then
  *         if pole_velocity >= -0.3 then

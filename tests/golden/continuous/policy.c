@@ -1,7 +1,7 @@
 /* MountainCarContinuous-v0 policy compiled by dtcc 0.1.0
  * Do not edit; recompile from the policy file.
  *
- * Rules (dtcc policy DSL, inputs after the feature stage 'identity'):
+ * Rules (dtcc policy DSL):
  *
  *     if velocity > 0.0 then
  *         slot(1)

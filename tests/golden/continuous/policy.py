@@ -2,7 +2,7 @@
 
 Do not edit; recompile from the policy file.
 
-Rules (dtcc policy DSL; inputs after the feature stage 'identity'):
+Rules (dtcc policy DSL):
 
     if velocity > 0.0 then
         slot(1)

@@ -2,7 +2,7 @@
 
 Do not edit; recompile from the policy file.
 
-Rules (dtcc policy DSL; inputs after the feature stage 'minmax'):
+Rules (dtcc policy DSL; each name is its scaled input (x - low) / (high - low)):
 
     if 0.1 * cart_position + -0.25 * cart_velocity + 0.8 * pole_angle + 0.35 * pole_velocity < 0.41 then
         action(0)

@@ -1,7 +1,7 @@
 /* toy-regression policy compiled by dtcc 0.1.0
  * Do not edit; recompile from the policy file.
  *
- * Rules (dtcc policy DSL, inputs after the feature stage 'identity'):
+ * Rules (dtcc policy DSL):
  *
  *     if a - -b < 2.5 then
  *         value(1.5)

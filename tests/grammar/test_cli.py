@@ -1,0 +1,105 @@
+"""``dtcc grammar check|sample`` through the real entry point."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from dtcc.cli import main
+from dtcc.resources import grammar_path
+
+BAD = Path(__file__).parent / "bad"
+
+
+def test_check_prints_statistics_and_warnings(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["grammar", "check", str(grammar_path("cartpole_orthogonal"))]) == 0
+    out = capsys.readouterr().out
+    assert "ok (start <start>)" in out
+    assert "warning: " in out and "unit production: <start>" in out
+    for label, value in [("rules", "9"), ("alternatives", "302"),
+                         ("min derivation depth", "4"), ("expected codons", "inf")]:
+        assert any(label in line and line.rstrip(" │").endswith(value) for line in out.splitlines())
+
+
+def test_check_accepts_a_shipped_grammar_by_name(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["grammar", "check", "tabular_classifier"]) == 0
+    assert "15.1667" in capsys.readouterr().out
+
+
+def test_check_error_is_one_line_and_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
+    path = BAD / "undefined_nonterminal.bnf"
+    assert main(["grammar", "check", str(path)]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    assert captured.err == (
+        f"dtcc: error: {path}:1:9: undefined nonterminal <b> (used in <a>)\n"
+    )
+
+
+def test_define_binds_ge_range(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "g.bnf"
+    path.write_text("<a> ::= x[<i>] | <a> + <a>\n<i> ::= GE_RANGE:n_inputs\n")
+    assert main(["grammar", "check", str(path)]) == 2
+    assert "GE_RANGE:n_inputs needs a value" in capsys.readouterr().err
+    assert main(["grammar", "check", str(path), "--define", "n_inputs=3"]) == 0
+    assert "alternatives" in capsys.readouterr().out
+    assert main(["grammar", "sample", str(path), "-D", "n_inputs=3", "-n", "30"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == 30 and all("x[" in line for line in lines)
+    assert {c for line in lines for c in line if c.isdigit()} <= {"0", "1", "2"}
+
+
+def test_bad_define_is_an_error(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["grammar", "check", "pandemic", "--define", "n_inputs"]) == 2
+    assert capsys.readouterr().err == (
+        "dtcc: error: --define: expected name=integer, got 'n_inputs'\n"
+    )
+
+
+def test_sample_is_seeded_and_prefix_stable(capsys: pytest.CaptureFixture[str]) -> None:
+    args = ["grammar", "sample", "cartpole_orthogonal", "--seed", "7"]
+    assert main([*args, "-n", "5"]) == 0
+    five = capsys.readouterr().out.splitlines()
+    assert main([*args, "-n", "3"]) == 0
+    assert capsys.readouterr().out.splitlines() == five[:3]
+    assert main(["grammar", "sample", "cartpole_orthogonal", "--seed", "8", "-n", "5"]) == 0
+    assert capsys.readouterr().out.splitlines() != five
+    assert all(line.startswith("if ") and "<" not in line for line in five)
+
+
+def test_sample_max_depth_bounds_the_trees(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["grammar", "sample", "battlefield", "-n", "40", "--max-depth", "2"]) == 0
+    assert set(capsys.readouterr().out.splitlines()) == {"leaf"}
+
+
+def test_sample_shows_line_breaks_escaped(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "ml.bnf"
+    path.write_text("<a> ::= first\n   second\n")
+    assert main(["grammar", "sample", str(path), "-n", "1"]) == 0
+    assert capsys.readouterr().out == "first\\nsecond\n"
+
+
+def test_missing_file_is_an_error(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["grammar", "check", "no_such_grammar_anywhere"]) == 2
+    assert "cannot read grammar" in capsys.readouterr().err
+
+
+def test_console_script_runs_in_a_subprocess() -> None:
+    exe = shutil.which("dtcc") or str(Path(sys.executable).parent / "dtcc")
+    ok = subprocess.run([exe, "grammar", "check", "mountaincar_orthogonal"],
+                        capture_output=True, text=True, timeout=120, check=False)
+    assert ok.returncode == 0, ok.stderr
+    assert "min derivation depth" in ok.stdout
+    bad = subprocess.run([exe, "grammar", "check", str(BAD / "duplicate_rule.bnf")],
+                         capture_output=True, text=True, timeout=120, check=False)
+    assert bad.returncode == 2
+    assert bad.stderr.strip().endswith(
+        "duplicate_rule.bnf:3:1: duplicate rule <a> (first defined at line 1)"
+    )
+    assert bad.stderr.count("\n") == 1

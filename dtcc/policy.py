@@ -199,8 +199,8 @@ def _read_program(r: _Reader, doc: dict[str, Any]) -> Program:
         raise r.fail("task.features", f"unknown feature stage {features!r}")
     try:
         tree = from_json(doc["tree"])
-    except DtccError as exc:
-        raise r.fail("tree", exc.what) from exc
+    except DtccError as exc:  # its where is the JSON path inside the tree
+        raise r.fail(exc.where, exc.what) from exc
     program = Program(inputs=_read_inputs(r, task["inputs"]), tree=tree,
                       outputs=_read_outputs(r, task["outputs"]), features=Features(features),
                       task_id=r.string(task.get("id", ""), "task.id"),
@@ -208,7 +208,7 @@ def _read_program(r: _Reader, doc: dict[str, Any]) -> Program:
     try:
         typecheck(tree, program.signature)
     except DtccError as exc:
-        raise r.fail("tree", exc.what) from exc
+        raise r.fail(exc.where, exc.what) from exc
     return program
 
 

@@ -82,7 +82,7 @@ def check_fit(grammar: Grammar, path: Path, task: TaskSpec, samples: int = 64) -
         try:
             parse(phenotype, task.signature)
         except DtccError as exc:
-            raise DtccError(f"grammar {path}", f"does not fit {task.id}: {exc.what}") from exc
+            raise DtccError(f"grammar {path}", f"does not fit {task.id}: {exc}") from exc
 
 
 @dataclass(frozen=True)

@@ -46,7 +46,8 @@ def policy_for(tree: Tree, kind: str, features: str = "identity", seed: int = 0)
     elif kind == "regression":
         outputs = Outputs("regression")
     else:
-        outputs = Outputs(kind, ("left", "stay", "right"))
+        outputs = Outputs("classes" if kind == "classes" else "discrete",
+                          ("left", "stay", "right"))
     learned = {leaf.id: LeafStats(action=rng.randrange(3)) for leaf in leaves(tree)
                if isinstance(leaf.output, Learned)}
     program = Program(inputs=INPUTS, tree=tree, outputs=outputs, features=Features(features),
@@ -157,6 +158,6 @@ def test_harness_catches_a_one_ulp_threshold_change(target: str) -> None:
     files[source] = files[source].replace(code, code.replace("0.01", nudged))
     rows = observations(policy.program, N)
     run = run_python if target == "python" else run_c
-    got = run(policy, rows, files=files)  # type: ignore[operator]
+    got = run(policy, rows, files=files)
     problem = first_difference(got, expected(policy, rows), rows)
     assert problem is not None and "0.01" in problem

@@ -206,22 +206,27 @@ def main() -> None:
     actions = record_actions(task, tree, args.seed, args.episodes)
     samples: dict[str, list[float]] = {"bare": [], "dtcc": [], "thesis": []}
     steps: dict[str, int] = {}
-    for _ in range(args.repeats):
-        runs: tuple[tuple[str, Callable[[], tuple[float, int]]], ...] = (
-            ("bare", lambda: bare(env, seeds, actions)),
-            ("dtcc", lambda: dtcc_loop(evaluator, tree, args.seed)),
-            ("thesis", lambda: thesis_loop(env, seeds, args.seed)),
-        )
+    runs: tuple[tuple[str, Callable[[], tuple[float, int]]], ...] = (
+        ("bare", lambda: bare(env, seeds, actions)),
+        ("dtcc", lambda: dtcc_loop(evaluator, tree, args.seed)),
+        ("thesis", lambda: thesis_loop(env, seeds, args.seed)),
+    )
+    for _ in range(args.repeats):  # interleaved, so load changes hit all three alike
         for name, run in runs:
             seconds, n = run()
             samples[name].append(seconds / n * 1e6)
             steps[name] = n
+    write_report(args, samples, steps)
+
+
+def write_report(args: argparse.Namespace, samples: dict[str, list[float]],
+                 steps: dict[str, int]) -> None:
     us = {name: statistics.median(values) for name, values in samples.items()}
     overhead, speedup = us["dtcc"] / us["bare"], us["thesis"] / us["dtcc"]
     report = {
-        "benchmark": "evaluation", "env": task.id, "episodes": args.episodes,
-        "repeats": args.repeats, "seed": args.seed, "clock": args.clock, "steps_per_repeat": steps,
-        "us_per_step_median": us, "us_per_step_samples": samples,
+        "benchmark": "evaluation", "env": "CartPole-v1", "episodes": args.episodes,
+        "repeats": args.repeats, "seed": args.seed, "clock": args.clock,
+        "steps_per_repeat": steps, "us_per_step_median": us, "us_per_step_samples": samples,
         "overhead": overhead, "speedup_vs_thesis": speedup,
         "python": platform.python_version(), "gymnasium": gymnasium.__version__,
     }

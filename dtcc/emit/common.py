@@ -172,6 +172,8 @@ def _number(value: Any, digits: int = 4) -> str:
     if isinstance(value, int):
         return str(value)
     if isinstance(value, float):
+        if math.isfinite(value) and 1e4 <= abs(value) < 1e15:
+            return f"{value:.0f}"
         return f"{value:.{digits}g}" if math.isfinite(value) else str(value)
     return str(value)
 

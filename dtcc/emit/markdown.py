@@ -23,6 +23,8 @@ from dtcc.policy import LeafStats, Policy
 
 __all__ = ["emit_markdown", "md", "mermaid_label"]
 
+_KIND_WORDS: Final = {"discrete": "discrete-action", "continuous": "continuous-action",
+                      "classes": "classification", "regression": "regression"}
 _MD_SPECIAL: Final = re.compile(r"([\\`*_\[\]<>|#])")
 _MERMAID: Final = {'"': "#quot;", "#": "#35;", "<": "#lt;", ">": "#gt;", "&": "#amp;",
                    "|": "#124;"}
@@ -158,7 +160,8 @@ def emit_markdown(policy: Policy, program: Program, name: str) -> dict[str, str]
     phrases = {split.test: describe(split.test, program, md) for split in splits(program.tree)}
     context = {
         "title": md(program.task_id or "decision-tree policy"),
-        "kind": program.outputs.kind, "features": program.features.kind,
+        "kind": _KIND_WORDS.get(program.outputs.kind, program.outputs.kind),
+        "features": program.features.kind,
         "name": md(name),
         "metrics": [(label, value) for label, value in metric_rows(policy, program)],
         "legend": _legend(program),

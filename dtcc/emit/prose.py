@@ -9,6 +9,7 @@ final numbers are rounded, to four significant digits, because prose is read, no
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Final
@@ -37,6 +38,19 @@ def number(value: float) -> str:
     if "e" in text:
         mantissa, exponent = text.split("e")
         text = f"{mantissa}·10{str(int(exponent)).translate(_SUPERSCRIPT)}"
+    return text.replace("-", "−", 1) if text.startswith("-") else text
+
+
+def _exact(value: Any) -> str:
+    """``number`` for an exact sympy rational, even beyond the range of a double."""
+    as_float = float(value)
+    if value == 0 or (math.isfinite(as_float) and abs(as_float) > 1e-300):
+        return number(as_float)
+    exponent = int(sympy.floor(sympy.log(abs(value), 10)))
+    mantissa = float(value / sympy.Integer(10) ** exponent)
+    if abs(round(mantissa, 3)) >= 10.0:
+        mantissa, exponent = mantissa / 10.0, exponent + 1
+    text = f"{mantissa:.4g}·10{str(exponent).translate(_SUPERSCRIPT)}"
     return text.replace("-", "−", 1) if text.startswith("-") else text
 
 
@@ -151,10 +165,10 @@ def _solved(weights: dict[int, Any], constant: Any,
 
 
 def _rhs_text(rhs: dict[int, Any], constant: Any, syms: list[str]) -> str:
-    text = number(float(constant)) if constant != 0 or not rhs else ""
+    text = _exact(constant) if constant != 0 or not rhs else ""
     for i, w in sorted(rhs.items()):
         value = float(w)
-        magnitude = "" if abs(value) == 1.0 else f"{number(abs(value))}·"
+        magnitude = "" if abs(w) == 1 else f"{_exact(abs(w))}·"
         sign = "−" if value < 0 else "+"
         text = (f"{text} {sign} " if text else ("−" if value < 0 else "")) + magnitude + syms[i]
     return text
@@ -179,7 +193,7 @@ def describe(test: Compare, program: Program, esc: Escape) -> Phrase:
     if not rhs:
         spec = program.inputs[dominant]
         label, unit = esc(spec.label or spec.name), esc(spec.unit)
-        threshold = number(float(value)) + (f" {unit}" if unit else "")
+        threshold = _exact(value) + (f" {unit}" if unit else "")
         return Phrase(f"{label} {WORD_OPS[op]} {threshold}",
                       f"{label} {WORD_OPS[NEGATED[op]]} {threshold}", exact_else)
     right = _rhs_text(rhs, value, syms)

@@ -9,7 +9,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from os import PathLike
 from pathlib import Path
-from types import MappingProxyType
 
 import numpy as np
 
@@ -31,7 +30,8 @@ class Grammar:
     """A checked, compiled BNF grammar: the search space GE explores.
 
     ``sha256`` is the hash of the file's bytes (of the UTF-8 text for ``loads``), so a
-    policy's provenance pins exactly which grammar produced it.
+    policy's provenance pins exactly which grammar produced it.  A grammar pickles (plain
+    containers only), so process-pool workers can receive it instead of re-parsing.
     """
 
     start: str
@@ -139,11 +139,11 @@ def _build(
     assert all(not math.isinf(d) for d in depths.values())
     return Grammar(
         start=rules[0].name,
-        rules=MappingProxyType({rule.name: rule for rule in rules}),
+        rules={rule.name: rule for rule in rules},
         warnings=warnings_for(rules, name),
         path=path,
         sha256=digest,
         name=name,
-        _depths=MappingProxyType(depths),
+        _depths=dict(depths),
         _compiled=compile_rules(rules, depths),
     )

@@ -11,17 +11,21 @@ never seen — which is why the coverage it returns should be shown to the revie
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import TYPE_CHECKING
+
+import numpy as np
 
 from dtcc.errors import DtccError
 from dtcc.ir.nodes import Action, Leaf, Split, Tree
 from dtcc.ir.walk import leaves, number_leaves
-from dtcc.rl.fitness import evaluate_greedy, resolve_leaves
-from dtcc.tasks import TaskSpec
+
+if TYPE_CHECKING:
+    from dtcc.tasks import TaskSpec
 
 __all__ = ["prune_unvisited", "visits"]
 
 
-def visits(tree: Tree, task: TaskSpec, episodes: int, seed: int,
+def visits(tree: Tree, task: TaskSpec, episodes: int, seed: int | np.random.SeedSequence,
            leaf_actions: Mapping[int, int] | None = None) -> tuple[Tree, dict[int, float]]:
     """Prune never-visited branches after ``episodes`` greedy test episodes.
 
@@ -40,6 +44,9 @@ def visits(tree: Tree, task: TaskSpec, episodes: int, seed: int,
     Raises:
         DtccError: A learned leaf without an action in ``leaf_actions``.
     """
+    # Imported here so that importing dtcc.passes does not import gymnasium.
+    from dtcc.rl.fitness import evaluate_greedy, resolve_leaves
+
     resolved = resolve_leaves(tree, leaf_actions)
     result = evaluate_greedy(resolved, None, task, episodes, seed)
     pruned = number_leaves(prune_unvisited(resolved, result.leaf_visits))

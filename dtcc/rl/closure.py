@@ -195,7 +195,10 @@ def compile_tree(tree: Tree, n_inputs: int | None = None) -> Policy:
         IRError: The tree reads an input the task does not have.
     """
     key = (tree, n_inputs)
-    cached = _cache.get(key)
+    try:
+        cached = _cache.get(key)
+    except RecursionError:  # hashing recurses; a tree thousands deep is simply not cached
+        return _build(tree, n_inputs)
     if cached is not None:
         _cache.move_to_end(key)
         return cached

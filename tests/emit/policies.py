@@ -18,6 +18,7 @@ from dtcc.ir.nodes import (
     Var,
 )
 from dtcc.ir.program import Features, InputSpec, Outputs, Program
+from dtcc.ir.walk import number_leaves
 from dtcc.policy import LeafStats, Policy
 
 CARTPOLE_INPUTS = (
@@ -124,5 +125,32 @@ def regression() -> Policy:
     return Policy(program=program)
 
 
+def literals() -> Policy:
+    """Floats that must survive printing: 0.1 + 0.2, -0.0, subnormals, the largest double."""
+    inputs = tuple(InputSpec(f"u{i}", f"signal {i} s{i}", "V", -1.0, 1.0) for i in range(3))
+    tests = [Compare("<", Var(0), Const(0.1 + 0.2)), Compare(">=", Var(1), Const(-0.0)),
+             Compare("<", BinOp("*", Var(2), Const(1.7976931348623157e308)), Const(5e-324)),
+             Compare("<=", BinOp("-", Var(0), Var(1)), Const(2.2250738585072014e-308)),
+             Compare("==", BinOp("/", Var(2), Const(3.0)), Const(1e-05))]
+    tree: Split | Leaf = Leaf(0, Action(1))
+    for k, test in enumerate(reversed(tests)):
+        tree = Split(test, Leaf(0, Action(k % 3)), tree)
+    program = Program(inputs=inputs, tree=number_leaves(tree),
+                      outputs=Outputs("classes", ("low", "mid", "high")), task_id="literals")
+    return Policy(program=program)
+
+
+def hostile() -> Policy:
+    """User text that must not break out of comments, strings, docstrings or Markdown."""
+    inputs = (InputSpec("speed", 'speed """ */ \\ \n|*_<b>', "m/s */ ??=", -1.0, 1.0),
+              InputSpec("load", "load\u2028 # `x`", "kg", 0.0, 2.0))
+    tree = Split(Compare(">", Var(0), Var(1)), Leaf(0, Action(0)), Leaf(1, Action(1)))
+    program = Program(inputs=inputs, tree=tree,
+                      outputs=Outputs("discrete", ('say "hi"\\ */', "θ <b>&amp; | x")),
+                      task_id='evil */ """ \\ task')
+    return Policy(program=program, provenance={"command": "dtcc `evolve` | x"})
+
+
 ALL = {"cartpole": cartpole, "three_actions": three_actions, "oblique": oblique,
-       "continuous": continuous, "regression": regression}
+       "continuous": continuous, "regression": regression, "literals": literals,
+       "hostile": hostile}

@@ -25,6 +25,15 @@ def test_check_prints_statistics_and_warnings(capsys: pytest.CaptureFixture[str]
         assert any(label in line and line.rstrip(" │").endswith(value) for line in out.splitlines())
 
 
+@pytest.mark.parametrize("name", sorted(p.stem for p in grammar_path("x").parent.glob("*.bnf")))
+def test_check_succeeds_on_every_shipped_grammar_without_defines(
+    name: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["grammar", "check", str(grammar_path(name))]) == 0
+    out = capsys.readouterr().out
+    assert "ok (start <" in out and "expected codons" in out
+
+
 def test_check_accepts_a_shipped_grammar_by_name(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["grammar", "check", "tabular_classifier"]) == 0
     assert "15.1667" in capsys.readouterr().out

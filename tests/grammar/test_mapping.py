@@ -116,3 +116,14 @@ def test_used_never_exceeds_the_genotype_without_wrapping(genotype: list[int]) -
 @pytest.mark.parametrize("codon", [0, 1, 2, 40_000, 2**63 - 1, 2**80])
 def test_large_codons_are_fine(codon: int) -> None:
     assert EXPR.map([1, 2, codon]) is not None
+
+
+def test_grammar_pickles_for_worker_processes() -> None:
+    import pickle
+
+    grammar = loads("<e> ::= (<e> <op> <e>) | <v>\n<op> ::= + | -\n<v> ::= RANGE(-1, 1, 0.01)\n")
+    clone = pickle.loads(pickle.dumps(grammar))
+    rng = np.random.default_rng(4)
+    for genotype in rng.integers(0, 40_000, size=(50, 60)).tolist():
+        assert clone.map(genotype) == grammar.map(genotype)
+    assert clone.sha256 == grammar.sha256 and clone.warnings == grammar.warnings

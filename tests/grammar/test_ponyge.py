@@ -68,3 +68,32 @@ def test_rule_head_on_its_own_line_and_rules_without_blank_lines() -> None:
     grammar = loads("<a>\n::= <b><b>\n<b> ::= 0|1\n")
     assert grammar.map([0, 1, 0]) is not None
     assert grammar.map([0, 1, 0]).phenotype == "10"  # type: ignore[union-attr]
+
+
+# PonyGE2's program-synthesis style: quoted lines concatenated across line breaks, heads
+# without spaces (`<progs>::=`), commented-out rules, `{::}` block markers and quoted
+# comparison operators.
+PROGSYS = """\
+<prog> ::= 'a = 0'
+           'b = 1'
+           <code>
+<code> ::= <code><line>'\\n' | <line>'\\n'
+<line>::=<var> '=' <expr>
+       # a comment between alternatives
+       | if <expr> <cmp> <expr>:{:<line>:}
+#<line> ::= pass
+<cmp> ::= ">=" | "<=" | ">" | "<"
+<expr> ::= <var> | <expr> + <var>
+<var> ::= a|b
+"""
+
+
+def test_program_synthesis_style_grammar_maps_exactly() -> None:
+    grammar = loads(PROGSYS)
+    assert list(grammar.rules) == ["prog", "code", "line", "cmp", "expr", "var"]
+    assert [a.text() for a in grammar.rules["cmp"].choices] == [">=", "<=", ">", "<"]
+    # <prog>, <code> 1 -> <line>\n, <line> 1 -> if ..., <expr> 0 -> <var>, a, <cmp> 3 -> <,
+    # <expr> 0, b, <line> 0 -> <var> = <expr>, a, <expr> 0, b
+    mapped = grammar.map([0, 1, 1, 0, 0, 3, 0, 1, 0, 0, 0, 1])
+    assert mapped is not None
+    assert mapped.phenotype == "a = 0\nb = 1\nif a < b:{:a = b:}\n"

@@ -96,3 +96,19 @@ def test_reading_a_missing_input_is_refused() -> None:
     with pytest.raises(IRError, match="x\\[5\\]"):
         compile_tree(tree, 4)
     assert compile_tree(Leaf(3, Action(1)), 4)((0.0,)) == 3
+
+
+def test_very_deep_tree_is_compiled_without_the_cache() -> None:
+    deep: Tree = Leaf(0, Learned())  # deeper than the recursion limit allows hashing
+    for level in range(1, 1500):
+        test = Compare("<" if level % 2 else ">=", Var(level % 4), Const(level / 1500 - 0.5))
+        deep = Split(test, Leaf(level, Learned()), deep)
+    policy = compile_tree(deep, 4)
+    obs = (0.1, -0.2, 0.3, -0.4)
+    leaf = deep
+    while isinstance(leaf, Split):  # walk it iteratively: the reference recursion is ours
+        test = leaf.test
+        assert isinstance(test.left, Var) and isinstance(test.right, Const)
+        value, bound = obs[test.left.index], test.right.value
+        leaf = leaf.then if (value < bound if test.op == "<" else value >= bound) else leaf.other
+    assert policy(obs) == leaf.id

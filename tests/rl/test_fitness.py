@@ -186,3 +186,22 @@ def test_clear_errors() -> None:
               CART, QParams(), 1, 0)
     assert resolve_leaves(LEARNED, {0: 1, 1: 0}) == _split(
         Compare("<", SUM, Const(0.0)), Leaf(0, Action(1)), Leaf(1, Action(0)))
+
+
+def test_lunar_lander_thesis_setup_runs() -> None:
+    # Table 3.6 (oblique, LunarLander): ε0 = 1, ε_k = 0.99^k ε0, Q0 = 0, α = 1/v, ES.
+    lander = get_task("LunarLander-v3")
+    weights = [0.3, -0.2, 0.1, 0.5, -0.4, 0.2, 0.0, 0.1]
+    dot = Const(0.0)
+    for i, w in enumerate(weights):
+        term = BinOp("*", Const(w), Var(i))
+        dot = term if i == 0 else BinOp("+", dot, term)  # type: ignore[assignment]
+    tree = _split(Compare("<", dot, Const(0.0)), Leaf(0, Learned()), Leaf(1, Learned()))
+    params = QParams(epsilon=1.0, epsilon_decay=0.99, learning_rate="auto", q_low=0.0,
+                     q_high=0.0)
+    result = train(tree, lander, params, 6, 0, EarlyStopping(delta=2),
+                   features=Features("minmax"))
+    assert 4 <= len(result.returns) <= 6 and len(result.returns) % 2 == 0
+    assert len(result.q) == 2 and all(len(row) == 4 for row in result.q)
+    assert result.steps == sum(map(sum, result.visits)) > 0
+    assert result.fitness == statistics.fmean(result.returns[-2:])

@@ -92,3 +92,19 @@ def test_minmax_maps_bounds_to_unit_interval() -> None:
         cart.scales)
     with pytest.raises(ConfigError, match="unknown feature stage"):
         feature_stage(cart, Features("vision"))
+
+
+def test_minmax_agrees_with_the_reference_program_semantics() -> None:
+    from dtcc.ir.execute import features as reference_features
+    from dtcc.ir.nodes import Action, Leaf
+    from dtcc.ir.program import Outputs, Program
+
+    lander = get_task("LunarLander-v3")
+    program = Program(program_inputs(lander, Features("minmax")), Leaf(0, Action(0)),
+                      Outputs("discrete", lander.actions), Features("minmax"))
+    stage = feature_stage(lander, Features("minmax"))
+    for k in range(50):
+        obs = tuple(math.sin(0.7 * k + i) * (i + 1) for i in range(8))
+        assert stage(obs) == reference_features(program, obs)
+    edge = (math.inf, -math.inf, math.nan, 0.0, 1e300, -0.0, 0.5, 1.0)
+    assert str(stage(edge)) == str(reference_features(program, edge))

@@ -80,6 +80,11 @@ def _leaf(program: Program, names: list[str]) -> Any:
     return leaf
 
 
+def _in_docstring(line: str) -> str:
+    """A line that cannot end the docstring or start an escape sequence inside it."""
+    return line.replace("\\", "\\\\").replace('"""', '\\"\\"\\"')
+
+
 def _docstring(policy: Policy, program: Program) -> list[str]:
     rules = to_text(program.tree, indent=True, names=[s.name for s in program.inputs])
     metrics = "; ".join(f"{label} {value}" for label, value in metric_rows(policy, program))
@@ -90,7 +95,7 @@ def _docstring(policy: Policy, program: Program) -> list[str]:
     lines += ["", *textwrap.wrap(f"Metrics: {metrics}.", 88), "",
               "NaN inputs: a comparison with NaN is false (IEEE), so NaN takes the else branch",
               "of every test it reaches; '!=' is the IEEE exception and is true."]
-    return [line.replace("\\", "\\\\").replace('"""', '\\"\\"\\"') for line in lines]
+    return [_in_docstring(line) for line in lines]
 
 
 def _outputs(program: Program) -> dict[str, Any]:
@@ -129,7 +134,7 @@ def emit_python(policy: Policy, program: Program, name: str) -> dict[str, str]:
         "docstring": _docstring(policy, program),
         "inputs": _strings([s.name for s in program.inputs]),
         "n_inputs": len(program.inputs),
-        "input_lines": [f"{i}  {s.name}: {one_line(describe_input(s))}"
+        "input_lines": [_in_docstring(f"{i}  {s.name}: {one_line(describe_input(s))}")
                         for i, s in enumerate(program.inputs)],
         "locals": local_lines, "body": body,
         "uses_obs": bool(local_lines),

@@ -13,7 +13,7 @@ import re
 from typing import Any, Final
 
 from dtcc.emit.common import DASH, action_names, environment, metric_rows, version
-from dtcc.emit.names import check_identifier
+from dtcc.emit.names import check_identifier, one_line
 from dtcc.emit.printers import format_float
 from dtcc.emit.prose import Phrase, describe, number, symbols
 from dtcc.ir.nodes import Action, Compare, Leaf, Output, Slot, Split, Tree, Value
@@ -25,7 +25,7 @@ __all__ = ["emit_markdown", "md", "mermaid_label"]
 
 _KIND_WORDS: Final = {"discrete": "discrete-action", "continuous": "continuous-action",
                       "classes": "classification", "regression": "regression"}
-_MD_SPECIAL: Final = re.compile(r"([\\`*_\[\]<>|#])")
+_MD_SPECIAL: Final = re.compile(r"([\\`*_\[\]<>|#&])")
 _MERMAID: Final = {'"': "#quot;", "#": "#35;", "<": "#lt;", ">": "#gt;", "&": "#amp;",
                    "|": "#124;"}
 
@@ -137,12 +137,15 @@ def _provenance(policy: Policy) -> list[tuple[str, str]]:
     p = policy.provenance
 
     def code(key: str) -> str:
+        # GFM splits table cells at "|" even inside code spans, unless it is escaped.
         value = p.get(key)
         if value is None or value == "":
             return DASH
         if isinstance(value, list | tuple):
-            return ", ".join(_code(str(v)) for v in value) if value else "none"
-        return _code(str(value))
+            text = ", ".join(_code(one_line(str(v))) for v in value) if value else "none"
+        else:
+            text = _code(one_line(str(value)))
+        return text.replace("|", "\\|")
 
     return [("grammar", code("grammar")), ("grammar sha256", code("grammar_sha256")),
             ("seed", code("seed")), ("generation", code("generation")),

@@ -62,7 +62,8 @@ def symbols(inputs: tuple[InputSpec, ...]) -> list[str]:
     found = []
     for spec in inputs:
         words = spec.label.split()
-        found.append(words[-1] if len(words) > 1 and len(words[-1]) <= 3 else spec.name)
+        short = len(words) > 1 and len(words[-1]) <= 3 and words[-1].isalpha()
+        found.append(words[-1] if short else spec.name)
     return [s if found.count(s) == 1 else spec.name for s, spec in zip(found, inputs, strict=True)]
 
 
@@ -199,7 +200,8 @@ def describe(test: Compare, program: Program, esc: Escape) -> Phrase:
     right = _rhs_text(rhs, value, syms)
 
     def both(test_op: str, solved_op: str) -> str:
-        return (f"{written(test_op)} ⇔ {syms[dominant]} {WORD_OPS[solved_op]} {right} "
-                "(raw units)")
+        solved = f"{syms[dominant]} {WORD_OPS[solved_op]} {right}"
+        as_written = written(test_op)
+        return as_written if as_written == solved else f"{as_written} ⇔ {solved} (raw units)"
 
     return Phrase(both(test.op, op), both(NEGATED[test.op], NEGATED[op]), exact_else)

@@ -60,6 +60,9 @@ def learning_episode(step: EnvStep, first_obs: Any, tree: TreeFn, tables: LeafTa
     """Run one ε-greedy episode with Q-learning on; returns (return, steps, final ε).
 
     ``forced[leaf]`` is a fixed action for ``Action(k)`` leaves and -1 for learned ones.
+    The body inlines ``select``, ``update`` and ``UniformStream.next`` on purpose: this
+    loop is dtcc's whole per-step cost (see ``benchmarks/evaluation.py``), so it is one
+    function of locals rather than several small ones.
     """
     q, visits, gamma = tables.q, tables.visits, params.discount
     auto = params.learning_rate == "auto"

@@ -156,5 +156,15 @@ def test_symbols_fall_back_to_names_when_shared_or_missing() -> None:
 
 
 def test_escapers() -> None:
-    assert md("a_b *c* | <d>") == "a\\_b \\*c\\* \\| \\<d\\>"
+    assert md("a_b *c* | <d> &amp;") == "a\\_b \\*c\\* \\| \\<d\\> \\&amp;"
     assert mermaid_label('x < "y"') == "x #lt; #quot;y#quot;"
+
+
+def test_hostile_text_stays_literal() -> None:
+    text = sheet(policies.hostile())
+    assert "| command | ``dtcc `evolve` \\| x`` |" in text
+    assert "**θ \\<b\\>\\&amp; \\| x**" in text
+    assert "1. IF speed > load THEN" in text  # no symbol taken from "`x`", no ⇔ repeat
+    for line in text.splitlines():
+        if line.startswith("| "):
+            assert len(re.findall(r"(?<!\\)\|", line)) == line.count(" | ") + 2, line

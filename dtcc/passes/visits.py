@@ -17,6 +17,7 @@ import numpy as np
 
 from dtcc.errors import DtccError
 from dtcc.ir.nodes import Action, Leaf, Split, Tree
+from dtcc.ir.program import Features
 from dtcc.ir.walk import leaves, number_leaves
 
 if TYPE_CHECKING:
@@ -26,7 +27,8 @@ __all__ = ["prune_unvisited", "visits"]
 
 
 def visits(tree: Tree, task: TaskSpec, episodes: int, seed: int | np.random.SeedSequence,
-           leaf_actions: Mapping[int, int] | None = None) -> tuple[Tree, dict[int, float]]:
+           leaf_actions: Mapping[int, int] | None = None, *,
+           features: Features | None = None) -> tuple[Tree, dict[int, float]]:
     """Prune never-visited branches after ``episodes`` greedy test episodes.
 
     Args:
@@ -36,6 +38,7 @@ def visits(tree: Tree, task: TaskSpec, episodes: int, seed: int | np.random.Seed
         episodes: Test episodes to count visits on (the thesis uses 100).
         seed: Root seed of the test episodes (the test stream, disjoint from training).
         leaf_actions: Greedy action per learned leaf id, if the tree still has learned leaves.
+        features: The policy's feature stage (``minmax`` for the oblique grammars).
 
     Returns:
         The pruned tree with leaves renumbered in pre-order and fixed ``Action`` outputs, and
@@ -48,7 +51,7 @@ def visits(tree: Tree, task: TaskSpec, episodes: int, seed: int | np.random.Seed
     from dtcc.rl.fitness import evaluate_greedy, resolve_leaves
 
     resolved = resolve_leaves(tree, leaf_actions)
-    result = evaluate_greedy(resolved, None, task, episodes, seed)
+    result = evaluate_greedy(resolved, None, task, episodes, seed, features=features)
     pruned = number_leaves(prune_unvisited(resolved, result.leaf_visits))
     # Pre-order survives pruning, so the surviving leaves' counts line up with the new ids.
     kept = [count for count in _leaf_counts(resolved, result.leaf_visits) if count > 0]

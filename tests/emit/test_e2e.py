@@ -127,7 +127,7 @@ def random_policies(draw: st.DrawFn) -> Policy:
 
 
 @pytest.mark.e2e
-@HYPOTHESIS
+@settings(HYPOTHESIS, max_examples=16)
 @given(random_policies())
 def test_python_random_trees(policy: Policy) -> None:
     check_python(policy)

@@ -19,6 +19,7 @@ import jinja2
 from dtcc import __version__
 from dtcc.emit.printers import print_expr
 from dtcc.errors import DtccError
+from dtcc.ir import walk
 from dtcc.ir.nodes import (
     Action,
     BinOp,
@@ -142,15 +143,10 @@ def _check_features(program: Program) -> None:
 def action_names(program: Program) -> list[str]:
     """Names of the discrete actions or class labels (``action k`` where the task has none)."""
     names = list(program.outputs.names)
-    used = [leaf.output.k for leaf in _leaves(program.tree) if isinstance(leaf.output, Action)]
+    used = [leaf.output.k for leaf in walk.leaves(program.tree)
+            if isinstance(leaf.output, Action)]
     count = max([len(names), *(k + 1 for k in used)])
     return names + [f"action {k}" for k in range(len(names), count)]
-
-
-def _leaves(tree: Tree) -> list[Leaf]:
-    from dtcc.ir.walk import leaves as walk_leaves
-
-    return walk_leaves(tree)
 
 
 def rules_heading(program: Program) -> str:

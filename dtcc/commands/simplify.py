@@ -1,0 +1,68 @@
+"""``dtcc simplify``: proven and empirical simplification of a policy file, with a report."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from dtcc.errors import ConfigError
+from dtcc.policy import load
+from dtcc.simplify import Figures, Simplified, simplify
+from dtcc.tasks import get_task
+
+__all__ = ["register", "removals", "report"]
+
+
+def _cell(value: float | int | None) -> str:
+    if value is None:
+        return "—"
+    return f"{value:.4g}" if isinstance(value, float) else str(value)
+
+
+def report(result: Simplified) -> Table:
+    """The before/after table and which removals are proven and which are empirical."""
+    table = Table(title="simplification")
+    table.add_column("")
+    for name in ("splits", "leaves", "depth", "M", "test mean"):
+        table.add_column(name, justify="right")
+
+    def row(label: str, f: Figures) -> None:
+        table.add_row(label, *(_cell(v) for v in (f.splits, f.leaves, f.depth,
+                                                   f.complexity_M, f.test_mean)))
+
+    row("before", result.before)
+    row("after", result.after)
+    return table
+
+
+def removals(result: Simplified) -> str:
+    """Which removals rest on a proof and which only on the test episodes."""
+    return (f"splits removed: {result.proven_removed} proven (algebra, deadcode, merge), "
+            f"{result.empirical_removed} empirical (never visited in the test episodes)")
+
+
+def _simplify(
+    policy_path: Path = typer.Argument(..., metavar="POLICY", help="A *.policy.json file."),
+    out: Path = typer.Option(..., "-o", "--out", help="Where to write the simplified policy."),
+    episodes: int = typer.Option(100, "--episodes", help="Test episodes for visits and scores."),
+    seed: int = typer.Option(0, "--seed", help="Seed of the test episode stream."),
+    proof_only: bool = typer.Option(False, "--proof-only", help="Only the proven passes."),
+) -> None:
+    """Simplify a policy: proven rewrites, then (unless --proof-only) visit pruning."""
+    if episodes < 1:
+        raise ConfigError("dtcc simplify", "--episodes must be >= 1")
+    policy = load(policy_path)
+    result = simplify(policy, get_task(policy.program.task_id), episodes, seed, proof_only)
+    result.policy.save(out)
+    console = Console()
+    console.print(report(result))
+    console.print(removals(result), soft_wrap=True)
+    console.print(f"wrote {out}")
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``simplify`` to the CLI."""
+    app.command("simplify")(_simplify)

@@ -1,0 +1,119 @@
+"""Simplify a trained policy: proven rewrites first, then the thesis' empirical pruning.
+
+Order matters and is fixed: ``algebra`` (tidy conditions) → ``deadcode`` (remove branches
+proven unreachable within the task's sound input bounds) → ``merge`` (collapse splits whose
+sides decide alike) are *proven* to keep every decision; ``visits`` (drop branches no test
+episode reached) → ``merge`` are *empirical*, exact only on the visited region. The report
+keeps the two apart so a reviewer knows which removals rest on a proof.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from dtcc.finish import TEST_SPAWN_KEY, test_policy
+from dtcc.ir.nodes import Action, Tree
+from dtcc.ir.walk import depth, leaves, splits
+from dtcc.metrics import complexity
+from dtcc.passes import algebra, deadcode, merge, visits
+from dtcc.policy import LeafStats, Policy
+from dtcc.tasks import TaskSpec
+
+__all__ = ["Figures", "Simplified", "proof_bounds", "simplify"]
+
+
+@dataclass(frozen=True, slots=True)
+class Figures:
+    """Size, complexity and test score of one version of the tree."""
+
+    splits: int
+    leaves: int
+    depth: int
+    complexity_M: float
+    test_mean: float | None = None
+
+    @staticmethod
+    def of(tree: Tree, test_mean: float | None = None) -> Figures:
+        """Measure a tree."""
+        return Figures(len(splits(tree)), len(leaves(tree)), depth(tree), complexity(tree),
+                       test_mean)
+
+
+@dataclass(frozen=True)
+class Simplified:
+    """The simplified policy and what each kind of pass removed."""
+
+    policy: Policy
+    before: Figures
+    after: Figures
+    proven_removed: int
+    empirical_removed: int
+    passes: tuple[str, ...]
+
+
+def proof_bounds(policy: Policy, task: TaskSpec) -> list[tuple[float, float]]:
+    """Sound bounds of the tree's inputs: the task's observation bounds after the features.
+
+    A ``minmax`` program's inputs carry the normalisation ranges, which are not sound (an
+    observation may leave them); the task's space bounds are, so they are mapped through
+    the same ``(x - low) / (high - low)`` and widened by one ulp against rounding.
+    """
+    raw = [(spec.low, spec.high) for spec in task.inputs]
+    if policy.program.features.kind != "minmax":
+        return raw
+    mapped = []
+    for (lo, hi), spec in zip(raw, policy.program.inputs, strict=True):
+        span = spec.high - spec.low
+        low = (lo - spec.low) / span if math.isfinite(lo) else -math.inf
+        high = (hi - spec.low) / span if math.isfinite(hi) else math.inf
+        mapped.append((math.nextafter(low, -math.inf), math.nextafter(high, math.inf)))
+    return mapped
+
+
+def _proven(tree: Tree, bounds: list[tuple[float, float]]) -> Tree:
+    return merge(deadcode(algebra(tree), bounds))
+
+
+def simplify(policy: Policy, task: TaskSpec, episodes: int = 100, seed: int = 0,
+             proof_only: bool = False) -> Simplified:
+    """Run the passes on a resolved policy and re-test it on the same test episodes."""
+    tree = policy.program.tree
+    before_test = test_policy(policy, task, episodes, seed)
+    proven = _proven(tree, proof_bounds(policy, task))
+    names = ["algebra", "deadcode", "merge"]
+    final = proven
+    if not proof_only:
+        test_seed = np.random.SeedSequence(seed, spawn_key=TEST_SPAWN_KEY)
+        pruned, _ = visits(proven, task, episodes, test_seed, features=policy.program.features)
+        final = merge(pruned)
+        names += [f"visits({episodes} episodes, seed {seed})", "merge"]
+    program = replace(policy.program, tree=final)
+    draft = Policy(program, {leaf.id: LeafStats(action=_action(leaf.output))
+                             for leaf in leaves(final)}, policy.metrics, policy.provenance)
+    # Coverage is measured on the final tree over the same test episodes visits counted on.
+    after_test = test_policy(draft, task, episodes, seed)
+    shares = _coverage(after_test.leaf_visits)
+    table = {leaf.id: LeafStats(action=_action(leaf.output), coverage=shares.get(leaf.id, 0.0))
+             for leaf in leaves(final)}
+    done = tuple(policy.provenance.get("passes", [])) + tuple(names)
+    result = draft.with_tree(program, passes=list(done))
+    metrics = {**result.metrics, "test_mean": after_test.mean, "test_std": after_test.std,
+               "test_episodes": len(after_test.returns), "solved": after_test.solved,
+               "solved_share": after_test.solved_share}
+    result = replace(result, leaves=table, metrics=metrics)
+    return Simplified(result, Figures.of(tree, before_test.mean),
+                      Figures.of(final, after_test.mean),
+                      len(splits(tree)) - len(splits(proven)),
+                      len(splits(proven)) - len(splits(final)), done)
+
+
+def _action(output: object) -> int | None:
+    return output.k if isinstance(output, Action) else None
+
+
+def _coverage(counts: dict[int, int]) -> dict[int, float]:
+    total = sum(counts.values()) or 1
+    return {leaf: n / total for leaf, n in counts.items()}

@@ -12,10 +12,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from dtcc import __version__
+from dtcc.artifacts import write_text
 from dtcc.config import RunConfig
+from dtcc.emit import render
 from dtcc.evolve import Best, LogRow
 from dtcc.grammar import Grammar
 from dtcc.ir import parse
@@ -24,13 +24,13 @@ from dtcc.ir.walk import depth, leaves, splits
 from dtcc.metrics import complexity
 from dtcc.plots import fitness_plot
 from dtcc.policy import LeafStats, Policy
-from dtcc.rl import Evaluator, TestResult, greedy, resolve_leaves
+from dtcc.rl import TestResult, greedy, resolve_leaves
+from dtcc.scoring import test_policy
+from dtcc.simplify import Simplified, simplify
 from dtcc.tasks import TaskSpec, program_inputs
 from dtcc.workspace import RunDir
 
-__all__ = ["TEST_SPAWN_KEY", "FinishedRun", "best_policy", "finish", "test_policy"]
-
-TEST_SPAWN_KEY = (2,)
+__all__ = ["FinishedRun", "best_policy", "finish"]
 
 
 @dataclass(frozen=True)
@@ -39,14 +39,8 @@ class FinishedRun:
 
     policy: Policy
     test: TestResult
-
-
-def test_policy(policy: Policy, task: TaskSpec, episodes: int, seed: int,
-                noise: float = 0.0) -> TestResult:
-    """Greedy test of a policy file's tree on the test seed stream of ``seed``."""
-    with Evaluator(task, None, 1, None, policy.program.features) as evaluator:
-        return evaluator.evaluate(policy.program.tree, None, episodes,
-                                  np.random.SeedSequence(seed, spawn_key=TEST_SPAWN_KEY), noise)
+    simplified: Simplified
+    outputs: tuple[Path, ...]
 
 
 def best_policy(config: RunConfig, task: TaskSpec, grammar: Grammar, best: Best,
@@ -90,7 +84,12 @@ def _provenance(config: RunConfig, grammar: Grammar, best: Best, command: str) -
 
 def finish(config: RunConfig, run_dir: RunDir, task: TaskSpec, grammar: Grammar, best: Best,
            rows: list[LogRow], command: str = "") -> FinishedRun:
-    """Test the best tree, save ``best.policy.json`` and ``fitness.png``."""
+    """Test the best tree; write its policy, the figure, the simplified policy and its code.
+
+    ``best.policy.json`` keeps the tree as evolved (with every leaf's Q-values);
+    ``simplified.policy.json`` is what the passes left, and ``policy.py``, ``policy.h`` +
+    ``policy.c`` and ``policy.md`` are compiled from it.
+    """
     untested = best_policy(config, task, grammar, best, None, command)
     test = test_policy(untested, task, config.test.episodes, config.run.seed, config.test.noise)
     policy = best_policy(config, task, grammar, best, test, command)
@@ -98,4 +97,9 @@ def finish(config: RunConfig, run_dir: RunDir, task: TaskSpec, grammar: Grammar,
     fitness_plot(run_dir.plot, [r.generation for r in rows], [r.best for r in rows],
                  [r.mean for r in rows], f"{task.id} — {Path(str(grammar.path)).name}",
                  threshold=task.solve_threshold)
-    return FinishedRun(policy, test)
+    simplified = simplify(policy, task, config.test.episodes, config.run.seed)
+    simplified.policy.save(run_dir.simplified)
+    files = {name: text for target in ("python", "c", "markdown")
+             for name, text in render(simplified.policy, target, "policy").items()}
+    written = tuple(write_text(run_dir.path / name, text) for name, text in files.items())
+    return FinishedRun(policy, test, simplified, written)

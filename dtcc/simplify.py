@@ -14,12 +14,12 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from dtcc.finish import TEST_SPAWN_KEY, test_policy
 from dtcc.ir.nodes import Action, Tree
 from dtcc.ir.walk import depth, leaves, splits
 from dtcc.metrics import complexity
 from dtcc.passes import algebra, deadcode, merge, visits
 from dtcc.policy import LeafStats, Policy
+from dtcc.scoring import TEST_SPAWN_KEY, test_policy
 from dtcc.tasks import TaskSpec
 
 __all__ = ["Figures", "Simplified", "proof_bounds", "simplify"]

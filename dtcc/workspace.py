@@ -7,6 +7,8 @@ Layout of a run directory::
     checkpoint.json    GE state, best individual and log, written atomically per generation
     best.policy.json   the best tree with learned leaves, test metrics and provenance
     fitness.png        best and mean fitness per generation
+    simplified.policy.json, policy.py, policy.h, policy.c, policy.md
+                       the simplified best policy and what it compiles to
 
 Nothing in an existing run is overwritten unless the user asked to resume it.
 """
@@ -110,6 +112,7 @@ class RunDir:
         self.checkpoint = self.path / "checkpoint.json"
         self.policy = self.path / "best.policy.json"
         self.plot = self.path / "fitness.png"
+        self.simplified = self.path / "simplified.policy.json"
         self.stamp = ""
         """Fingerprint of the configuration this run's checkpoints carry."""
 

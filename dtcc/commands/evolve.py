@@ -14,11 +14,13 @@ from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 from rich.table import Table
 
+from dtcc.commands.simplify import removals, report
 from dtcc.config import GrammarConfig, RunConfig, TaskConfig
 from dtcc.config import load as load_config
 from dtcc.errors import ConfigError
 from dtcc.evolve import Best, LogRow, Reporter, evolve
 from dtcc.finish import finish
+from dtcc.ir import to_text
 from dtcc.workspace import RunDir, grammar_for, task_for
 
 __all__ = ["RichReporter", "register", "resolve_config"]
@@ -98,9 +100,14 @@ def _summary(console: Console, run_dir: RunDir, finished: Any) -> None:
         value = m.get(key)
         table.add_row(key, f"{value:.4g}" if isinstance(value, float) else str(value))
     console.print(table)
-    console.print(f"rules: {finished.policy.provenance['phenotype']}")
-    console.print(f"wrote {run_dir.path}/ (config.toml, log.csv, checkpoint.json, "
-                  "best.policy.json, fitness.png)")
+    tree = finished.simplified.policy.program.tree
+    names = [spec.name for spec in finished.simplified.policy.program.inputs]
+    console.print(f"simplified rules: {to_text(tree, names=names)}", soft_wrap=True)
+    console.print(report(finished.simplified))
+    console.print(removals(finished.simplified), soft_wrap=True)
+    console.print(f"wrote {run_dir.path}/: config.toml log.csv checkpoint.json fitness.png "
+                  "best.policy.json simplified.policy.json "
+                  + " ".join(p.name for p in finished.outputs), soft_wrap=True)
 
 
 def _evolve(

@@ -10,8 +10,8 @@ from rich.console import Console
 from rich.table import Table
 
 from dtcc.errors import ConfigError
-from dtcc.finish import test_policy
 from dtcc.policy import load
+from dtcc.scoring import test_policy
 from dtcc.tasks import get_task
 
 __all__ = ["register"]

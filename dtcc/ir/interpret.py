@@ -15,7 +15,7 @@ from typing import Protocol, SupportsFloat
 
 from dtcc.errors import IRError
 from dtcc.ir.nodes import BinOp, Call, Compare, Const, Expr, Leaf, Neg, Split, Tree, Var
-from dtcc.ir.semantics import div, fmax, fmin
+from dtcc.ir.semantics import apply_call, arith
 
 __all__ = ["Observation", "evaluate", "interpret", "test"]
 
@@ -52,27 +52,15 @@ def _evaluate(expr: Expr, values: Sequence[float]) -> float:
         case BinOp(op=op, left=left, right=right):
             a = _evaluate(left, values)  # left operand first, as every target does
             b = _evaluate(right, values)
-            match op:
-                case "+":
-                    return a + b
-                case "-":
-                    return a - b
-                case "*":
-                    return a * b
-                case "/":
-                    return div(a, b)
-                case _:
-                    raise IRError(f"unknown arithmetic operator {op!r}")
+            try:
+                return arith(op, a, b)
+            except ValueError as exc:
+                raise IRError(str(exc)) from None
         case Call(fn=fn, args=args):
-            match fn, [_evaluate(a, values) for a in args]:
-                case "abs", [x]:
-                    return abs(x)
-                case "min", [x, y]:
-                    return fmin(x, y)
-                case "max", [x, y]:
-                    return fmax(x, y)
-                case _:
-                    raise IRError(f"unknown function {fn!r}/{len(args)}")
+            try:
+                return apply_call(fn, [_evaluate(a, values) for a in args])
+            except ValueError as exc:
+                raise IRError(str(exc)) from None
         case _:
             raise IRError(f"not an expression node: {type(expr).__name__}")
 

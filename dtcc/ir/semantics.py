@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["div", "fmax", "fmin"]
+__all__ = ["apply_call", "arith", "div", "fmax", "fmin"]
 
 
 def div(a: float, b: float) -> float:
@@ -32,3 +32,31 @@ def fmin(a: float, b: float) -> float:
 def fmax(a: float, b: float) -> float:
     """Maximum as ``b if b > a else a`` in every target."""
     return b if b > a else a
+
+
+def arith(op: str, a: float, b: float) -> float:
+    """One arithmetic operation as every target computes it (``/`` is IEEE ``div``)."""
+    match op:
+        case "+":
+            return a + b
+        case "-":
+            return a - b
+        case "*":
+            return a * b
+        case "/":
+            return div(a, b)
+        case _:
+            raise ValueError(f"unknown arithmetic operator {op!r}")
+
+
+def apply_call(fn: str, args: list[float]) -> float:
+    """One of the IR's functions (``abs``, ``min``, ``max``) on evaluated arguments."""
+    match fn, args:
+        case "abs", [x]:
+            return abs(x)
+        case "min", [x, y]:
+            return fmin(x, y)
+        case "max", [x, y]:
+            return fmax(x, y)
+        case _:
+            raise ValueError(f"unknown function {fn!r}/{len(args)}")

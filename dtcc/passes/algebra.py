@@ -38,7 +38,7 @@ import math
 from fractions import Fraction
 
 from dtcc.ir.nodes import Action, BinOp, Call, Compare, Const, Expr, Leaf, Neg, Split, Tree, Var
-from dtcc.ir.semantics import div, fmax, fmin
+from dtcc.ir.semantics import apply_call, arith
 from dtcc.ir.walk import number_leaves
 from dtcc.metrics import counts
 from dtcc.passes.linear import Linear, compare_form
@@ -102,7 +102,7 @@ def fold(expr: Expr) -> Expr:
         case Call(fn=fn, args=args):
             new_args = tuple(fold(arg) for arg in args)
             if all(isinstance(arg, Const) for arg in new_args):
-                value = _call(fn, [arg.value for arg in new_args if isinstance(arg, Const)])
+                value = apply_call(fn, [arg.value for arg in new_args if isinstance(arg, Const)])
                 if math.isfinite(value):
                     return Const(value)
             return Call(fn, new_args)
@@ -112,7 +112,7 @@ def fold(expr: Expr) -> Expr:
 
 def _fold_binop(op: str, left: Expr, right: Expr) -> Expr:
     if isinstance(left, Const) and isinstance(right, Const):
-        value = _arith(op, left.value, right.value)
+        value = arith(op, left.value, right.value)
         if math.isfinite(value):
             return Const(value)
     one, zero = Const(1.0), Const(0.0)
@@ -123,32 +123,6 @@ def _fold_binop(op: str, left: Expr, right: Expr) -> Expr:
     if op == "-" and right == zero and not math.copysign(1.0, right.value) < 0:
         return left
     return BinOp(op, left, right)  # type: ignore[arg-type]
-
-
-def _arith(op: str, a: float, b: float) -> float:
-    match op:
-        case "+":
-            return a + b
-        case "-":
-            return a - b
-        case "*":
-            return a * b
-        case "/":
-            return div(a, b)
-        case _:
-            raise ValueError(f"unknown arithmetic operator {op!r}")
-
-
-def _call(fn: str, args: list[float]) -> float:
-    match fn:
-        case "abs":
-            return abs(args[0])
-        case "min":
-            return fmin(args[0], args[1])
-        case "max":
-            return fmax(args[0], args[1])
-        case _:
-            raise ValueError(f"unknown function {fn!r}")
 
 
 def canonical(test: Compare) -> Compare | None:

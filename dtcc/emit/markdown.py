@@ -50,7 +50,8 @@ def _code(text: str) -> str:
 def _output_words(output: Output, program: Program, esc: Any) -> str:
     match output:
         case Action(k=k):
-            return str(esc(action_names(program)[k]))
+            # Identifiers such as push_left read as words in prose: "push left".
+            return str(esc(action_names(program)[k].replace("_", " ")))
         case Slot(k=k):
             units = program.outputs.units
             parts = [number(v) + (f" {esc(units[j])}" if j < len(units) and units[j] else "")

@@ -44,6 +44,9 @@ class TaskSpec:
             ranges where it gives them, else the bounds (possibly infinite).
         env_kwargs: Extra keyword arguments for ``gymnasium.make`` (e.g. ``continuous``).
         kind: Always ``gymnasium`` here; other task families use other kinds.
+        action_bounds: ``(low, high)`` per continuous action component (the action Box's
+            own bounds), what the co-evolved action sets are clipped to; empty if discrete.
+        action_units: The unit of each continuous action component ("" if dimensionless).
     """
 
     id: str
@@ -55,6 +58,8 @@ class TaskSpec:
     scales: tuple[tuple[float, float], ...] = ()
     env_kwargs: Kwargs = field(default=())
     kind: str = "gymnasium"
+    action_bounds: tuple[tuple[float, float], ...] = ()
+    action_units: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         for spec in self.inputs:
@@ -66,6 +71,23 @@ class TaskSpec:
             object.__setattr__(self, "scales", tuple((i.low, i.high) for i in self.inputs))
         if len(self.scales) != len(self.inputs):
             raise DtccError(f"task {self.id}", "one (low, high) scale per input is required")
+        if self.output_kind == "continuous":
+            self._check_continuous()
+
+    def _check_continuous(self) -> None:
+        """Continuous tasks need finite bounds per component: UMDA_c clips to them."""
+        if not self.action_bounds:
+            raise DtccError(f"task {self.id}", "a continuous task needs action_bounds")
+        if len(self.action_bounds) != len(self.actions):
+            raise DtccError(f"task {self.id}", "one (low, high) action bound per component")
+        for low, high in self.action_bounds:
+            if not (math.isfinite(low) and math.isfinite(high) and low <= high):
+                raise DtccError(f"task {self.id}", f"action bounds [{low}, {high}] must be "
+                                "finite and ordered")
+        if not self.action_units:
+            object.__setattr__(self, "action_units", ("",) * len(self.actions))
+        if len(self.action_units) != len(self.actions):
+            raise DtccError(f"task {self.id}", "one unit per action component is required")
 
     @property
     def n_inputs(self) -> int:
@@ -122,9 +144,12 @@ _MOUNTAINCAR = TaskSpec(
     id="MountainCar-v0", inputs=_MOUNTAINCAR_INPUTS, actions=("left", "none", "right"),
     solve_threshold=-110.0, max_episode_steps=200,
 )
+# Actions are the environment's normalised commands in [-1, 1] (dimensionless): the car's
+# force is action · 0.0015, the lander's engines throttle by them (chapter 4.3.3).
 _MOUNTAINCAR_CONT = TaskSpec(
     id="MountainCarContinuous-v0", inputs=_MOUNTAINCAR_INPUTS, actions=("force",),
     output_kind="continuous", solve_threshold=90.0, max_episode_steps=999,
+    action_bounds=((-1.0, 1.0),),
 )
 _LANDER_INPUTS = _inputs([
     ("p_x", "horizontal position p_x", "m", -2.5, 2.5),
@@ -147,6 +172,14 @@ _LANDER_CONT = TaskSpec(
     id="LunarLander-v3", inputs=_LANDER_INPUTS, actions=("main", "lateral"),
     output_kind="continuous", solve_threshold=200.0, max_episode_steps=1000,
     scales=_LANDER_SCALES, env_kwargs=(("continuous", True),),
+    action_bounds=((-1.0, 1.0), (-1.0, 1.0)),
+)
+# The same task under gymnasium's own id for it, so a config (and a policy file's task id)
+# can name it with one string: ``dtcc test`` finds the task again from the id alone.
+_LANDER_CONT_ID = TaskSpec(
+    id="LunarLanderContinuous-v3", inputs=_LANDER_INPUTS, actions=("main", "lateral"),
+    output_kind="continuous", solve_threshold=200.0, max_episode_steps=1000,
+    scales=_LANDER_SCALES, action_bounds=((-1.0, 1.0), (-1.0, 1.0)),
 )
 
 BUILTIN_TASKS: dict[str, TaskSpec] = {
@@ -154,6 +187,7 @@ BUILTIN_TASKS: dict[str, TaskSpec] = {
     "MountainCar-v0": _MOUNTAINCAR,
     "MountainCarContinuous-v0": _MOUNTAINCAR_CONT,
     "LunarLander-v3": _LANDER,
+    "LunarLanderContinuous-v3": _LANDER_CONT_ID,
 }
 """The thesis' environments with reviewer-facing names (LunarLander-v3 replaces v2)."""
 
@@ -205,10 +239,13 @@ def _generic(task_id: str, kwargs: Mapping[str, Any]) -> TaskSpec:
         InputSpec(f"x{i}", f"observation {i}", "", _bound(lo), _bound(hi))
         for i, (lo, hi) in enumerate(zip(lows, highs, strict=True))
     )
+    bounds: tuple[tuple[float, float], ...] = ()
     if isinstance(act_space, gymnasium.spaces.Discrete):
         actions, kind = tuple(f"a{i}" for i in range(int(act_space.n))), "discrete"
     elif isinstance(act_space, box) and len(act_space.shape) == 1:
         actions, kind = tuple(f"u{i}" for i in range(act_space.shape[0])), "continuous"
+        bounds = tuple((float(lo), float(hi)) for lo, hi in
+                       zip(act_space.low.tolist(), act_space.high.tolist(), strict=True))
     else:
         raise DtccError(f"task {task_id}",
                         f"action space {act_space} is neither Discrete nor a flat Box")
@@ -216,6 +253,7 @@ def _generic(task_id: str, kwargs: Mapping[str, Any]) -> TaskSpec:
         id=task_id, inputs=inputs, actions=actions, output_kind=kind,  # type: ignore[arg-type]
         solve_threshold=math.inf if threshold is None else float(threshold),
         max_episode_steps=limit, env_kwargs=tuple(sorted(kwargs.items())),
+        action_bounds=bounds,
     )
 
 

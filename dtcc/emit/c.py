@@ -1,6 +1,7 @@
 """Emit a policy as C99: ``NAME.h`` (the interface) and ``NAME.c`` (the tree).
 
-No heap, no mutable globals, no libm unless ``abs`` appears: the function reads ``obs``,
+No heap, no mutable globals, no libm unless ``abs`` appears: the function reads ``obs``
+(a tabular classifier: ``int NAME_predict(const double x[N])``),
 applies the feature stage into ``const`` locals, and returns from nested if/else. C99's
 ``/`` is IEEE already; ``min``/``max`` are the interpreter's ternaries, not ``fmin``, whose
 NaN handling differs. Floats print with ``repr`` digits, which C's ``strtod`` reads back as
@@ -39,7 +40,8 @@ def _bounds(spec: InputSpec) -> str:
     return f"{format_float(spec.low)} .. {format_float(spec.high)}"
 
 
-def _locals(program: Program, reserved: frozenset[str]) -> tuple[list[str], dict[int, str]]:
+def _locals(program: Program, reserved: frozenset[str],
+            param: str) -> tuple[list[str], dict[int, str]]:
     """``const double`` lines for the inputs the tree reads, and each tree input's name."""
     namer = Namer(reserved | {s.name for s in program.inputs})
     lines: list[str] = []
@@ -47,7 +49,7 @@ def _locals(program: Program, reserved: frozenset[str]) -> tuple[list[str], dict
     for i in sorted(tree_vars(program.tree)):
         spec = program.inputs[i]
         comment = c_comment(describe_input(spec))
-        lines.append(f"const double {spec.name} = obs[{i}]; /* {comment} */")
+        lines.append(f"const double {spec.name} = {param}[{i}]; /* {comment} */")
         names[i] = spec.name
         if program.features.kind == "minmax":
             scaled = namer.fresh(f"{spec.name}_scaled")
@@ -85,14 +87,20 @@ def _comment_block(policy: Policy, program: Program) -> list[str]:
 
 
 def _interface(program: Program, name: str) -> dict[str, Any]:
+    """Names of the generated interface; a tabular model is ``int NAME_predict(x)``."""
     upper = name.upper()
     kind = program.outputs.kind
+    tabular = program.task_kind == "tabular"
     data: dict[str, Any] = {"kind": kind, "n_inputs_macro": f"{upper}_N_INPUTS",
                             "n_inputs": len(program.inputs), "guard": f"DTCC_{upper}_H",
-                            "n_actions_macro": f"{upper}_N_ACTIONS",
-                            "n_outputs_macro": f"{upper}_N_OUTPUTS", "act": f"{name}_act",
-                            "names_array": f"{name}_ACTION_NAMES",
-                            "table_array": f"{name}_ACTION_TABLE"}
+                            "n_actions_macro": f"{upper}_N_CLASSES" if tabular
+                            else f"{upper}_N_ACTIONS",
+                            "n_outputs_macro": f"{upper}_N_OUTPUTS",
+                            "act": f"{name}_predict" if tabular else f"{name}_act",
+                            "names_array": f"{name}_CLASS_NAMES" if tabular
+                            else f"{name}_ACTION_NAMES",
+                            "table_array": f"{name}_ACTION_TABLE",
+                            "tabular": tabular, "param": "x" if tabular else "obs"}
     if kind == "continuous":
         table = program.outputs.table
         data["n_actions"] = len(table)
@@ -115,10 +123,11 @@ def emit_c(policy: Policy, program: Program, name: str) -> dict[str, str]:
     check_identifier(name, "--name", C_RESERVED, "C")
     interface = _interface(program, name)
     generated = frozenset(v for k, v in interface.items() if k.endswith(("_macro", "_array")))
-    reserved = C_RESERVED | generated | {interface["act"], interface["guard"]}
+    reserved = C_RESERVED | generated | {interface["act"], interface["guard"],
+                                         interface["param"]}
     for i in tree_vars(program.tree):
         check_identifier(program.inputs[i].name, f"task.inputs[{i}].name", reserved, "C")
-    local_lines, var_names = _locals(program, reserved)
+    local_lines, var_names = _locals(program, reserved, interface["param"])
     used = Used()
     body = nest(program.tree, C_SYNTAX,
                 lambda test: c_compare(test, var_names.__getitem__, used),

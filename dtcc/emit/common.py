@@ -190,18 +190,23 @@ def metric_rows(policy: Policy, program: Program) -> list[tuple[str, str]]:
     else:
         std = m.get("test_std")
         test = f"{_number(m['test_mean'])} ± {DASH if std is None else _number(std)}"
-    share = m.get("solved_share")
     tree = program.tree
+    structure = [("complexity M", _number(complexity(tree))), ("splits", str(splits(tree))),
+                 ("depth", str(depth(tree))), ("leaves", str(leaves(tree)))]
+    if program.task_kind == "tabular":
+        # A table's model: the held-out test fold's score and size, and the training score
+        # the search optimised (its objective and fold aggregation are in metrics.json).
+        headline = "test MSE" if program.outputs.kind == "regression" else "test accuracy"
+        return [(headline, get("test_mean")), ("test rows", get("test_episodes")),
+                ("training score (search objective)", get("train_mean")), *structure]
+    share = m.get("solved_share")
     return [
         ("test mean ± std", test),
         ("test episodes", get("test_episodes")),
         ("solved share", DASH if share is None else f"{_number(100.0 * float(share))} %"),
         ("solved", get("solved")),
         ("train mean", get("train_mean")),
-        ("complexity M", _number(complexity(tree))),
-        ("splits", str(splits(tree))),
-        ("depth", str(depth(tree))),
-        ("leaves", str(leaves(tree))),
+        *structure,
     ]
 
 

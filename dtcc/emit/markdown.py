@@ -2,7 +2,8 @@
 
 One rule per leaf, read from the root: ``IF … AND … THEN …`` with each else-path test
 spelled as the opposite comparison (footnoted: NaN takes the else branch, which the words
-cannot say), the leaf's coverage and visits when known, a Mermaid flowchart of the same
+cannot say), the leaf's coverage and visits when known (for a tabular model: the training
+rows of each class that reach the leaf), a Mermaid flowchart of the same
 tree, and the provenance that lets anyone reproduce it.
 """
 
@@ -63,9 +64,25 @@ def _output_words(output: Output, program: Program, esc: Any) -> str:
             raise TypeError(f"not a resolved leaf output: {type(output).__name__}")
 
 
-def _stats(stats: LeafStats | None) -> str:
+def _table_stats(stats: LeafStats, program: Program) -> str:
+    """A tabular leaf: the training rows it holds, per class (or their mean target)."""
+    rows = sum(stats.visits)
+    share = f" ({number(100.0 * stats.coverage)} %)" if stats.coverage is not None else ""
+    head = f"{rows:,} training rows{share}".replace(",", " ")
+    if program.outputs.kind == "regression":
+        mean = f", mean target {number(stats.q[0])}" if stats.q and rows else ""
+        return f" — {head}{mean}"
+    names = action_names(program)
+    counts = ", ".join(f"{md(names[k])} {n}" for k, n in enumerate(stats.visits)
+                       if k < len(names))
+    return f" — {head}: {counts}"
+
+
+def _stats(stats: LeafStats | None, program: Program) -> str:
     if stats is None:
         return ""
+    if program.task_kind == "tabular" and stats.visits:
+        return _table_stats(stats, program)
     parts = []
     if stats.coverage is not None:
         parts.append(f"covers {number(100.0 * stats.coverage)} % of visited states")
@@ -85,7 +102,7 @@ def _rules(policy: Policy, program: Program, phrases: dict[Compare, Phrase]) -> 
                 cond = "IF " + " AND ".join(path) if path else "ALWAYS"
                 mark = "[^nan]" if footnote else ""
                 then = _output_words(output, program, md)
-                stats = _stats(policy.leaves.get(leaf_id))
+                stats = _stats(policy.leaves.get(leaf_id), program)
                 lines.append(f"{len(lines) + 1}. {cond} THEN **{then}**{mark} (leaf {leaf_id})"
                              f"{stats}")
             case Split(then=then, other=other):

@@ -30,7 +30,7 @@ IDENTIFIER: Final = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 # Builtins and module-level names the generated Python uses; a local of the same name
 # would shadow them inside ``act``.
 PYTHON_RESERVED: Final = frozenset(keyword.kwlist) | frozenset(keyword.softkwlist) | {
-    "ACTIONS", "INPUTS", "act", "main", "observation", "math", "sys", "argparse",
+    "ACTIONS", "INPUTS", "act", "predict", "main", "observation", "math", "sys", "argparse",
     "collections", "abc", "typing",
     "abs", "float", "int", "len", "str", "tuple", "print", "ValueError", "SystemExit",
     "Sequence", "_div", "_min", "_max", "__name__", "__file__", "__doc__",

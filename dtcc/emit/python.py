@@ -1,6 +1,7 @@
 """Emit a policy as one dependency-free Python module (standard library only).
 
-The module exposes ``ACTIONS``, ``INPUTS`` and ``act(observation)``, applies the feature
+The module exposes ``ACTIONS``, ``INPUTS`` and ``act(observation)`` (tabular models also
+``predict``, of which ``act`` is an alias), applies the feature
 stage, and runs as a script (``python policy.py 0.1 0.0 0.02 0.3`` prints the action).
 Everything that varies is computed here as strings; ``templates/python/module.py.j2`` only
 lays it out.
@@ -137,7 +138,7 @@ def emit_python(policy: Policy, program: Program, name: str) -> dict[str, str]:
         "input_lines": [_in_docstring(f"{i}  {s.name}: {one_line(describe_input(s))}")
                         for i, s in enumerate(program.inputs)],
         "locals": local_lines, "body": body,
-        "uses_obs": bool(local_lines),
+        "uses_obs": bool(local_lines), "tabular": program.task_kind == "tabular",
         "div": "_div" in used.names, "min": "_min" in used.names, "max": "_max" in used.names,
         **_outputs(program),
     }

@@ -153,8 +153,11 @@ def run_python(policy: Policy, rows: Sequence[tuple[float, ...]],
     return [parse_line(line, kind) for line in done.stdout.splitlines()]
 
 
-def c_driver(kind: str) -> str:
-    """A C99 main that reads hex floats with strtod and prints answers exactly (%a)."""
+def c_driver(kind: str, act: str = "policy_act") -> str:
+    """A C99 main that reads hex floats with strtod and prints answers exactly (%a).
+
+    ``act`` is the emitted function: ``policy_act``, or ``policy_predict`` for tabular models.
+    """
     continuous = """double out[POLICY_N_OUTPUTS];
         int j;
         policy_act(obs, out);
@@ -162,8 +165,8 @@ def c_driver(kind: str) -> str:
             printf(j ? " %a" : "%a", out[j]);
         }
         printf("\\n");"""
-    call = {"continuous": continuous, "regression": 'printf("%a\\n", policy_act(obs));'}.get(
-        kind, 'printf("%d\\n", policy_act(obs));')
+    call = {"continuous": continuous, "regression": f'printf("%a\\n", {act}(obs));'}.get(
+        kind, f'printf("%d\\n", {act}(obs));')
     return f"""#include <stdio.h>
 #include <stdlib.h>
 #include "policy.h"
@@ -196,7 +199,8 @@ def run_c(policy: Policy, rows: Sequence[tuple[float, ...]], sanitize: bool = Fa
     with tempfile.TemporaryDirectory() as tmp:
         for name, text in files.items():
             (Path(tmp) / name).write_text(text, encoding="utf-8")
-        (Path(tmp) / "driver.c").write_text(c_driver(kind), encoding="utf-8")
+        act = "policy_predict" if policy.program.task_kind == "tabular" else "policy_act"
+        (Path(tmp) / "driver.c").write_text(c_driver(kind, act), encoding="utf-8")
         flags = [*GCC_FLAGS, *(SANITIZE if sanitize else ("-O2",))]
         build = subprocess.run(["gcc", *flags, "driver.c", "policy.c", "-o", "driver", "-lm"],
                                cwd=tmp, capture_output=True, text=True, timeout=120)

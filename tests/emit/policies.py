@@ -151,6 +151,25 @@ def hostile() -> Policy:
     return Policy(program=program, provenance={"command": "dtcc `evolve` | x"})
 
 
+def tabular() -> Policy:
+    """A breast-cancer-like classifier: min-max features over training ranges, class counts."""
+    inputs = (InputSpec("worst_radius", "worst radius", "", 7.93, 36.04),
+              InputSpec("mean_texture", "mean texture", "", 9.71, 39.28),
+              InputSpec("worst_concave_points", "worst concave points", "", 0.0, 0.291))
+    tree = Split(Compare("<", Var(0), Const(0.32)),
+                 Split(Compare(">", Var(2), Var(1)), Leaf(0, Action(1)), Leaf(1, Action(0))),
+                 Leaf(2, Action(1)))
+    program = Program(inputs=inputs, tree=tree, features=Features("minmax"),
+                      outputs=Outputs("classes", ("benign", "malignant")),
+                      task_id="breast_cancer:target", task_kind="tabular")
+    leaves = {0: LeafStats(action=1, q=(0.25, 0.75), visits=(3, 9), coverage=12 / 455),
+              1: LeafStats(action=0, q=(0.95, 0.05), visits=(280, 15), coverage=295 / 455),
+              2: LeafStats(action=1, q=(0.02, 0.98), visits=(3, 145), coverage=148 / 455)}
+    metrics = {"train_mean": 0.9035, "test_mean": 0.9211, "test_episodes": 114}
+    return Policy(program=program, leaves=leaves, metrics=metrics,
+                  provenance={"seed": 0, "generation": 60})
+
+
 ALL = {"cartpole": cartpole, "three_actions": three_actions, "oblique": oblique,
        "continuous": continuous, "regression": regression, "literals": literals,
-       "hostile": hostile}
+       "hostile": hostile, "tabular": tabular}

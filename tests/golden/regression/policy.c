@@ -10,8 +10,8 @@
  *     else
  *         value(0.30000000000000004)
  *
- * Metrics: test mean ± std —; test episodes —; solved share —; solved —; train mean —;
- * complexity M 46; splits 2; depth 2; leaves 3.
+ * Metrics: test MSE —; test rows —; training score (search objective) —; complexity M 46;
+ * splits 2; depth 2; leaves 3.
  */
 #include "policy.h"
 
@@ -22,10 +22,10 @@ static double dtcc_min(double a, double b)
     return b < a ? b : a;
 }
 
-double policy_act(const double obs[POLICY_N_INPUTS])
+double policy_predict(const double x[POLICY_N_INPUTS])
 {
-    const double a = obs[0]; /* a */
-    const double b = obs[1]; /* b */
+    const double a = x[0]; /* a */
+    const double b = x[1]; /* b */
     if (a - -b < 2.5) {
         return 1.5;
     } else if (dtcc_min(a, b) >= 0.0) {

@@ -1,13 +1,13 @@
 /* toy-regression policy compiled by dtcc 0.1.0
  * Do not edit; recompile from the policy file.
  *
- * C99, no heap, no mutable state: policy_act is reentrant and safe in interrupts.
+ * C99, no heap, no mutable state: policy_predict is reentrant and safe in interrupts.
  * Build without -ffast-math and keep -ffp-contract=off (the ISO C default) so every
  * comparison sees the same doubles as dtcc's reference interpreter.
  * NaN inputs: a comparison with NaN is false (IEEE), so NaN takes the else branch of
  * every test it reaches ('!=' is the IEEE exception and is true).
  *
- * Inputs, obs[i]:
+ * Inputs, x[i]:
  *   0 a: a, -inf .. inf
  *   1 b: b, -inf .. inf
  */
@@ -20,8 +20,8 @@ extern "C" {
 
 #define POLICY_N_INPUTS 2
 
-/* The predicted value for one raw observation. */
-double policy_act(const double obs[POLICY_N_INPUTS]);
+/* The predicted value for one row of raw feature values. */
+double policy_predict(const double x[POLICY_N_INPUTS]);
 
 #ifdef __cplusplus
 }

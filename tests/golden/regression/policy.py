@@ -11,8 +11,8 @@ Rules (dtcc policy DSL):
     else
         value(0.30000000000000004)
 
-Metrics: test mean ± std —; test episodes —; solved share —; solved —; train mean —;
-complexity M 46; splits 2; depth 2; leaves 3.
+Metrics: test MSE —; test rows —; training score (search objective) —; complexity M 46;
+splits 2; depth 2; leaves 3.
 
 NaN inputs: a comparison with NaN is false (IEEE), so NaN takes the else branch
 of every test it reaches; '!=' is the IEEE exception and is true.
@@ -37,8 +37,8 @@ def _min(a: float, b: float) -> float:
     return b if b < a else a
 
 
-def act(observation: Sequence[float]) -> float:
-    """The policy's answer for one raw observation of 2 numbers (see INPUTS)."""
+def predict(observation: Sequence[float]) -> float:
+    """The model's answer for one row of 2 raw feature values (see INPUTS)."""
     if len(observation) != 2:
         raise ValueError(f"expected 2 inputs {INPUTS}, got {len(observation)}")
     a = float(observation[0])  # a
@@ -49,6 +49,10 @@ def act(observation: Sequence[float]) -> float:
         return -3.0
     else:
         return 0.30000000000000004
+
+
+act = predict
+"""The same function under the name every dtcc policy module has."""
 
 
 def main() -> None:

@@ -1,0 +1,93 @@
+"""What ``dtcc evolve`` and ``dtcc test --data`` call for tables; the CLI stays a thin layer.
+
+``is_tabular_config`` lets ``dtcc evolve`` dispatch on ``[task] kind``; ``evolve_command``
+runs with a rich progress bar and prints the outcome as a table; ``test_command`` scores a
+policy on a CSV table and prints a table or one JSON object.
+"""
+
+from __future__ import annotations
+
+import json
+import tomllib
+from pathlib import Path
+from typing import Any
+
+from rich.console import Console
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.table import Table
+
+from dtcc.policy import load
+from dtcc.tabular.build import score_policy
+from dtcc.tabular.run import TabularOutcome, evolve_tabular, resolve_config
+
+__all__ = ["evolve_command", "is_tabular_config", "test_command"]
+
+
+def is_tabular_config(path: str | Path) -> bool:
+    """Whether a TOML file says ``[task] kind = "tabular"`` (False if unreadable)."""
+    try:
+        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+        return False
+    task = data.get("task")
+    return isinstance(task, dict) and task.get("kind") == "tabular"
+
+
+def evolve_command(config: str | Path, out: str | Path | None = None, *, resume: bool = False,
+                   workers: int | None = None, seed: int | None = None,
+                   generations: int | None = None, command: str = "",
+                   console: Console | None = None) -> TabularOutcome:
+    """Run ``evolve_tabular`` with a progress bar, then print the best tree's scores."""
+    console = console or Console()
+    resolved = resolve_config(config, seed, workers, generations)
+    total = resolved.search.generations + 1
+    names = [o.name for o in resolved.objectives]
+    with Progress(TextColumn("[bold]gen {task.fields[gen]}"), BarColumn(),
+                  TextColumn("{task.fields[best]}"), TimeElapsedColumn(),
+                  console=console) as bar:
+        task = bar.add_task("evolve", total=total, gen="0", best="")
+
+        def progress(row: dict[str, float]) -> None:
+            best = "  ".join(f"{n} {row[f'best_{n}']:.4g}" for n in names)
+            bar.update(task, completed=int(row["generation"]) + 1,
+                       gen=f"{int(row['generation'])}/{total - 1}", best=best)
+
+        outcome = evolve_tabular(resolved, out, resume=resume, progress=progress,
+                                 command=command)
+    console.print(_summary(outcome))
+    return outcome
+
+
+def _summary(outcome: TabularOutcome) -> Table:
+    best: dict[str, Any] = outcome.metrics["best"]
+    table = Table(title=f"{outcome.metrics['task']}: best by {outcome.metrics['select']} "
+                        f"({len(outcome.front)} trees on the front)")
+    table.add_column("objective")
+    table.add_column(f"training ({outcome.metrics['aggregate']} fold)", justify="right")
+    table.add_column("test fold", justify="right")
+    for name, value in best["train"].items():
+        table.add_row(name, f"{value:.4g}", f"{best['test'][name]:.4g}")
+    for name, value in best["test_table"].items():
+        table.add_row(f"test {name}", "", f"{value:.4g}" if isinstance(value, float)
+                      else str(value))
+    table.add_row("complexity M (simplified)", "", f"{outcome.metrics['simplified_M']:.4g}")
+    table.add_row("run directory", "", str(outcome.run_dir))
+    return table
+
+
+def test_command(policy_path: str | Path, data: str | Path, *, as_json: bool = False,
+                 target: str | None = None, console: Console | None = None) -> dict[str, Any]:
+    """Score a tabular policy on a CSV table; print one JSON object or a table."""
+    scores = score_policy(load(policy_path), data, target)
+    console = console or Console()
+    if as_json:
+        print(json.dumps(scores))
+        return scores
+    table = Table(title=f"{Path(policy_path).name} on {Path(data).name}", show_header=False)
+    for key, value in scores.items():
+        table.add_row(key, f"{value:.4g}" if isinstance(value, float) else str(value))
+    console.print(table)
+    return scores
+
+
+test_command.__test__ = False  # type: ignore[attr-defined]  # not a pytest test

@@ -1,0 +1,82 @@
+"""PNG figures of a tabular run: the Pareto scatter and per-leaf class-count histograms."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+__all__ = ["leaf_histograms", "pareto_plot"]
+
+
+def _save(fig: Any, path: str | os.PathLike[str]) -> Path:
+    from matplotlib import pyplot as plt
+
+    target = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".png", dir=target.parent)
+    os.close(fd)
+    try:
+        fig.savefig(tmp, format="png")
+        os.replace(tmp, target)
+    finally:
+        plt.close(fig)
+        Path(tmp).unlink(missing_ok=True)
+    return target
+
+
+def _pyplot() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib import pyplot as plt
+
+    return plt
+
+
+def pareto_plot(path: str | os.PathLike[str], axes: tuple[str, str],
+                population: Sequence[tuple[float, float]],
+                front: Sequence[tuple[float, float]], chosen: tuple[float, float],
+                title: str) -> Path:
+    """Final population (grey), its first front (blue) and the chosen tree (red star)."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6, 4.5), dpi=110)
+    if population:
+        ax.scatter(*zip(*population, strict=True), s=10, color="0.7", label="population")
+    if front:
+        ordered = sorted(front)
+        ax.plot(*zip(*ordered, strict=True), "o-", color="tab:blue", markersize=5,
+                label="Pareto front")
+    ax.scatter([chosen[0]], [chosen[1]], marker="*", s=180, color="tab:red", zorder=3,
+               label="best.policy.json")
+    ax.set_xlabel(axes[0])
+    ax.set_ylabel(axes[1])
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def leaf_histograms(path: str | os.PathLike[str], classes: Sequence[str],
+                    counts: Sequence[tuple[str, Sequence[int]]], title: str) -> Path:
+    """One bar chart of training class counts per leaf (thesis Figures 7.9–7.15)."""
+    plt = _pyplot()
+    n = max(len(counts), 1)
+    cols = min(n, 4)
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(3 * cols, 2.4 * rows), dpi=100,
+                             squeeze=False)
+    for i, ax in enumerate(axes.flat):
+        if i >= len(counts):
+            ax.axis("off")
+            continue
+        label, values = counts[i]
+        ax.bar(range(len(values)), values, color="tab:blue")
+        ax.set_xticks(range(len(values)))
+        ax.set_xticklabels([c[:10] for c in classes], fontsize=7, rotation=30)
+        ax.set_title(label, fontsize=8)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)

@@ -1,0 +1,108 @@
+"""The population of thesis Algorithm 6: breed, evaluate, replace; single- or multi-objective.
+
+Single-objective: "best-wise" parent selection (the population by descending fitness, the
+(2i)-th best mating the (2i+1)-th), one-point crossover, uniform mutation, and the thesis'
+parent replacement (an offspring takes its parent's slot only when strictly better), all
+reused from ``dtcc.ge``. Multi-objective: NSGA-II — crowded binary tournaments for mating,
+and survival of the best ``n_p`` of parents plus offspring by rank and crowding.
+
+The population holds no generator: generation ``g`` breeds from
+``SeedSequence(seed, spawn_key=(0, g))``, so a resumed run is identical to an uninterrupted
+one. Scores are signed (higher is better) with shape ``(n_p, objectives)``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from dtcc.errors import ConfigError
+from dtcc.ge import as_population, one_point, random_population, replace_parents, uniform_mutation
+from dtcc.tabular.config import SearchSettings
+from dtcc.tabular.nsga2 import best_wise, crowded_tournament, survivors
+
+__all__ = ["STATE_FORMAT", "Population", "breed", "generation_rng", "initial", "merge"]
+
+STATE_FORMAT = "dtcc.tabular.search/1"
+Ints = NDArray[np.int64]
+Floats = NDArray[np.float64]
+_GE = 0
+
+
+def generation_rng(seed: int, generation: int) -> np.random.Generator:
+    """The generator that breeds ``generation`` (0 draws the initial population)."""
+    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(_GE, generation)))
+
+
+@dataclass(frozen=True)
+class Population:
+    """Genotypes, their signed scores, and how many offspring generations are merged."""
+
+    genotypes: Ints
+    scores: Floats
+    generation: int
+
+    def state(self) -> dict[str, Any]:
+        """Plain JSON for the checkpoint (floats round-trip exactly)."""
+        return {"format": STATE_FORMAT, "generation": self.generation,
+                "genotypes": self.genotypes.tolist(), "scores": self.scores.tolist()}
+
+    @staticmethod
+    def from_state(state: Mapping[str, Any], settings: SearchSettings,
+                   objectives: int) -> Population:
+        """Rebuild from ``state``; every shape problem is a ``ConfigError``."""
+        where = "checkpoint: search"
+        if not isinstance(state, Mapping) or state.get("format") != STATE_FORMAT:
+            raise ConfigError(where, f"not a {STATE_FORMAT} state")
+        try:
+            genotypes = as_population(state["genotypes"], settings.genotype_length,
+                                      settings.codon_max, f"{where}.genotypes")
+            scores = np.array(state["scores"], dtype=np.float64)
+            generation = int(state["generation"])
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ConfigError(where, f"corrupted ({exc})") from None
+        if genotypes.shape[0] != settings.n_p or scores.shape != (settings.n_p, objectives):
+            raise ConfigError(where, "population or scores do not match the configuration")
+        return Population(genotypes, scores, generation)
+
+
+def initial(settings: SearchSettings, seed: int) -> Ints:
+    """The random initial population (generation 0)."""
+    return random_population(settings.n_p, settings.genotype_length, settings.codon_max,
+                             generation_rng(seed, 0))
+
+
+def breed(population: Population, settings: SearchSettings, multi: bool,
+          seed: int) -> tuple[Ints, Ints]:
+    """Offspring of the next generation and the parent slot each came from.
+
+    Draw order from the generation's generator: the mating tournament (NSGA-II only),
+    then crossover, then mutation.
+    """
+    rng = generation_rng(seed, population.generation + 1)
+    n = settings.n_p
+    if multi:
+        parents = crowded_tournament(population.scores, n, rng)
+    else:
+        parents = best_wise(population.scores[:, 0])
+    crossed = one_point(population.genotypes[parents], settings.p_x, rng)
+    offspring = uniform_mutation(crossed, settings.p_m, settings.p_c, settings.codon_max, rng)
+    return offspring, parents
+
+
+def merge(population: Population, parents: Ints, offspring: Ints, scores: Floats,
+          multi: bool) -> Population:
+    """Replacement: NSGA-II survival over parents + offspring, or the thesis' parent rule."""
+    if multi:
+        genotypes = np.vstack([population.genotypes, offspring])
+        union = np.vstack([population.scores, scores])
+        keep = survivors(union, population.genotypes.shape[0])
+        return Population(genotypes[keep], union[keep], population.generation + 1)
+    protected = np.zeros(population.genotypes.shape[0], dtype=np.bool_)
+    kept, fitness = replace_parents(population.genotypes, population.scores[:, 0], parents,
+                                    offspring, scores[:, 0], protected)
+    return Population(kept, fitness[:, None].copy(), population.generation + 1)

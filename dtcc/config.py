@@ -4,6 +4,10 @@ Each layer owns the dataclass of its parameters (``GEParams`` in ``dtcc.ge``, ``
 ``dtcc.rl``); this module only maps TOML tables onto them, rejecting unknown keys and wrong
 types with the key's dotted path, and writes the resolved configuration back as TOML so a
 run directory records exactly what ran.
+
+The ``[coevo]`` table (``CoevoParams``, chapter 4) is optional and stays ``None`` when absent,
+so discrete runs write exactly the TOML (and checkpoint fingerprint) they always did; the
+co-evolution loop fills in its defaults before it starts.
 """
 
 from __future__ import annotations
@@ -17,11 +21,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
+from dtcc.coevo.params import CoevoParams
 from dtcc.errors import ConfigError
 from dtcc.ge import GEParams
 from dtcc.rl import QParams
 
 __all__ = [
+    "CoevoParams",
     "FitnessConfig",
     "GrammarConfig",
     "RunConfig",
@@ -113,6 +119,8 @@ class RunConfig:
     fitness: FitnessConfig = field(default_factory=FitnessConfig)
     test: TestConfig = field(default_factory=TestConfig)
     run: RunSettings = field(default_factory=RunSettings)
+    coevo: CoevoParams | None = None
+    """Co-evolution of action sets (continuous tasks only); ``None`` = not given."""
     base_dir: str = "."
     """Directory relative paths in the config are resolved against (not written to TOML)."""
 
@@ -123,6 +131,8 @@ def _at_least(where: str, value: float, low: float) -> None:
 
 
 _SECTIONS = ("task", "grammar", "ge", "qlearning", "fitness", "test", "run")
+_OPTIONAL = {"coevo": CoevoParams}
+"""Sections that are ``None`` unless the TOML has them."""
 
 
 def _type_name(tp: Any) -> str:
@@ -203,14 +213,16 @@ def _build(cls: type[Any], table: Any, where: str) -> Any:
 def from_dict(data: dict[str, Any], base_dir: str = ".", source: str = "config") -> RunConfig:
     """Build a validated ``RunConfig`` from parsed TOML data."""
     for key in data:
-        if key not in _SECTIONS:
-            known = ", ".join(_SECTIONS)
+        if key not in _SECTIONS and key not in _OPTIONAL:
+            known = ", ".join((*_SECTIONS, *_OPTIONAL))
             raise ConfigError(f"{source}: {key}", f"unknown section (known: {known})")
     hints = typing.get_type_hints(RunConfig)
     sections = {
         name: _build(hints[name], data.get(name, {}), f"{source}: {name}") for name in _SECTIONS
     }
-    return RunConfig(**sections, base_dir=base_dir)
+    optional = {name: _build(cls, data[name], f"{source}: {name}")
+                for name, cls in _OPTIONAL.items() if name in data}
+    return RunConfig(**sections, **optional, base_dir=base_dir)
 
 
 def load(path: str | Path) -> RunConfig:
@@ -241,8 +253,10 @@ def _toml_value(value: Any) -> str:
 def dump_toml(config: RunConfig) -> str:
     """The resolved configuration as TOML (every field, defaults included)."""
     lines: list[str] = []
-    for name in _SECTIONS:
+    for name in (*_SECTIONS, *_OPTIONAL):
         section = getattr(config, name)
+        if section is None:
+            continue
         lines.append(f"[{name}]")
         for f in dataclasses.fields(section):
             value = getattr(section, f.name)

@@ -21,18 +21,19 @@ from typing import Any
 import numpy as np
 
 from dtcc.config import RunConfig
-from dtcc.errors import DtccError
+from dtcc.errors import ConfigError, DtccError
 from dtcc.ge import GrammaticalEvolution
 from dtcc.grammar import Grammar
 from dtcc.ir import parse
 from dtcc.ir.nodes import Tree
 from dtcc.ir.program import Features
 from dtcc.parallel import make_executor, map_jobs
-from dtcc.rl import INVALID_FITNESS, EarlyStopping, Evaluator, TrainResult
+from dtcc.rl import INVALID_FITNESS, ActionTable, EarlyStopping, Evaluator, TrainResult
 from dtcc.tasks import TaskSpec
 from dtcc.workspace import Checkpoint, RunDir, grammar_for, task_for
 
-__all__ = ["Best", "Evaluation", "Job", "LogRow", "Reporter", "RunOutcome", "evolve"]
+__all__ = ["Best", "Evaluation", "FitnessWorker", "Job", "LogRow", "Mapper", "Reporter",
+           "RunOutcome", "StopFlag", "evolve", "log_row"]
 
 # SeedSequence spawn keys: (0, g) drives GE in generation g; (1, g, i) individual i's
 # training; (2,) the final test.
@@ -41,10 +42,14 @@ _GE, _INDIVIDUAL = 0, 1
 
 @dataclass(frozen=True, slots=True)
 class Job:
-    """One fitness evaluation: a tree (None for an invalid genotype) and its seed."""
+    """One fitness evaluation: a tree (None for an invalid genotype) and its seed.
+
+    ``table`` is the action set a continuous task's slots index (co-evolution), else None.
+    """
 
     tree: Tree | None
     seed: np.random.SeedSequence
+    table: ActionTable | None = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -75,7 +80,7 @@ class FitnessWorker:
         """Train the job's tree and report its fitness (−1000 for an invalid genotype)."""
         if job.tree is None:
             return Evaluation(INVALID_FITNESS)
-        result: TrainResult = self._evaluator.train(job.tree, job.seed)
+        result: TrainResult = self._evaluator.train(job.tree, job.seed, job.table)
         return Evaluation(result.fitness, result.q, result.visits, result.steps)
 
 
@@ -104,7 +109,12 @@ LOG_COLUMNS = ("generation", "best", "mean", "median", "valid_share", "evaluatio
 
 @dataclass(frozen=True)
 class Best:
-    """The best individual seen so far, with what its leaves learned."""
+    """The best individual seen so far, with what its leaves learned.
+
+    For co-evolution it is the best *pair*: ``actions`` holds its action set (one row per
+    slot); discrete runs leave it empty and never write it, so their checkpoints are as
+    they always were.
+    """
 
     fitness: float
     genotype: list[int]
@@ -112,12 +122,17 @@ class Best:
     generation: int
     q: tuple[tuple[float, ...], ...] = ()
     visits: tuple[tuple[int, ...], ...] = ()
+    actions: ActionTable = ()
 
     def to_json(self) -> dict[str, Any]:
         """Plain JSON for the checkpoint."""
-        return {"fitness": self.fitness, "genotype": self.genotype, "phenotype": self.phenotype,
-                "generation": self.generation, "q": [list(r) for r in self.q],
-                "visits": [list(r) for r in self.visits]}
+        data: dict[str, Any] = {
+            "fitness": self.fitness, "genotype": self.genotype, "phenotype": self.phenotype,
+            "generation": self.generation, "q": [list(r) for r in self.q],
+            "visits": [list(r) for r in self.visits]}
+        if self.actions:
+            data["actions"] = [list(r) for r in self.actions]
+        return data
 
     @staticmethod
     def from_json(data: dict[str, Any]) -> Best:
@@ -125,7 +140,8 @@ class Best:
         return Best(float(data["fitness"]), [int(c) for c in data["genotype"]],
                     str(data["phenotype"]), int(data["generation"]),
                     tuple(tuple(float(v) for v in r) for r in data["q"]),
-                    tuple(tuple(int(v) for v in r) for r in data["visits"]))
+                    tuple(tuple(int(v) for v in r) for r in data["visits"]),
+                    tuple(tuple(float(v) for v in r) for r in data.get("actions", [])))
 
 
 class Reporter:
@@ -154,7 +170,7 @@ class RunOutcome:
     rows: list[LogRow] = field(default_factory=list)
 
 
-class _StopFlag:
+class StopFlag:
     """First Ctrl-C: finish this generation and its checkpoint; second: stop now."""
 
     def __init__(self) -> None:
@@ -166,7 +182,7 @@ class _StopFlag:
             raise KeyboardInterrupt
         self.requested = True
 
-    def __enter__(self) -> _StopFlag:
+    def __enter__(self) -> StopFlag:
         try:
             self._previous = signal.signal(signal.SIGINT, self._handle)
         except ValueError:  # not the main thread: no signal handling
@@ -178,7 +194,7 @@ class _StopFlag:
             signal.signal(signal.SIGINT, self._previous)
 
 
-class _Mapper:
+class Mapper:
     """Genotype → tree, with phenotype caching (populations repeat phenotypes a lot)."""
 
     def __init__(self, grammar: Grammar, task: TaskSpec, max_wraps: int) -> None:
@@ -186,6 +202,7 @@ class _Mapper:
         self._cache: dict[str, Tree] = {}
 
     def __call__(self, genotype: np.ndarray[Any, Any]) -> tuple[str, Tree] | None:
+        """The phenotype and its tree, or None for a genotype that maps to nothing."""
         mapping = self.grammar.map(genotype, max_wraps=self.max_wraps)
         if mapping is None:
             return None
@@ -203,8 +220,9 @@ class _Mapper:
         return text, tree
 
 
-def _row(generation: int, fitness: list[float], results: list[Evaluation],
-         seconds: float) -> LogRow:
+def log_row(generation: int, fitness: list[float], results: list[Evaluation],
+            seconds: float) -> LogRow:
+    """The log line of a generation: population fitness plus what its evaluations cost."""
     valid = [f for f in fitness if f > INVALID_FITNESS]
     told = [r for r in results if r.fitness > INVALID_FITNESS]
     return LogRow(
@@ -216,7 +234,7 @@ def _row(generation: int, fitness: list[float], results: list[Evaluation],
     )
 
 
-def _generation(ge: GrammaticalEvolution, mapper: _Mapper, executor: Any, config: RunConfig,
+def _generation(ge: GrammaticalEvolution, mapper: Mapper, executor: Any, config: RunConfig,
                 reporter: Reporter, best: Best | None) -> tuple[list[Evaluation], Best | None]:
     """Ask, map, evaluate, tell; returns the evaluations and the updated best individual."""
     index, seed = ge.next_rng_index, config.run.seed
@@ -241,11 +259,22 @@ def _generation(ge: GrammaticalEvolution, mapper: _Mapper, executor: Any, config
 def evolve(config: RunConfig, run_dir: RunDir, *, resume: bool = False,
            reporter: Reporter | None = None,
            clock: Callable[[], float] = time.monotonic) -> RunOutcome:
-    """Run (or resume) the search described by ``config`` into ``run_dir``."""
+    """Run (or resume) the search described by ``config`` into ``run_dir``.
+
+    A continuous task is handed to the co-evolution loop (``dtcc.coevo.loop.coevolve``),
+    which shares this module's run machinery.
+    """
     reporter = reporter or Reporter()
     task = task_for(config)
+    if task.output_kind == "continuous":
+        from dtcc.coevo.loop import coevolve
+
+        return coevolve(config, run_dir, resume=resume, reporter=reporter, clock=clock)
+    if config.coevo is not None:
+        raise ConfigError("coevo", f"co-evolves continuous action sets, but {task.id}'s "
+                          "actions are discrete; remove the [coevo] table")
     grammar = grammar_for(config, task)
-    mapper = _Mapper(grammar, task, config.grammar.max_wraps)
+    mapper = Mapper(grammar, task, config.grammar.max_wraps)
     state = run_dir.read_checkpoint(config) if resume else None
     if state is None:
         run_dir.start(config)
@@ -257,12 +286,12 @@ def evolve(config: RunConfig, run_dir: RunDir, *, resume: bool = False,
     total = config.run.generations + 1
     reporter.start(total, ge.next_rng_index if state else 0, config.ge.n_p)
     try:
-        with _StopFlag() as stop, make_executor(config.run.workers, FitnessWorker,
+        with StopFlag() as stop, make_executor(config.run.workers, FitnessWorker,
                                                 (config,)) as executor:
             while ge.next_rng_index < total and not stop.requested:
                 generation = ge.next_rng_index
                 results, best = _generation(ge, mapper, executor, config, reporter, best)
-                rows.append(_row(generation, ge.fitness.tolist(), results,
+                rows.append(log_row(generation, ge.fitness.tolist(), results,
                                  elapsed0 + clock() - started))
                 run_dir.write_checkpoint(Checkpoint(ge.state(), best, tuple(rows)), rows[-1])
                 reporter.generation(rows[-1], best)

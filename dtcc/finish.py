@@ -2,11 +2,14 @@
 
 The test uses greedy leaves with learning off, on episode seeds from a stream no training
 episode ever drew from (``SeedSequence(seed, spawn_key=(2,))``), as the thesis' 100-episode
-test does.
+test does. A co-evolved (continuous) best pair becomes a policy whose leaves are
+``Slot(k)`` and whose outputs carry the pair's action table; its run also gets
+``actions.png``, the action values per generation from the checkpoint's UMDA history.
 """
 
 from __future__ import annotations
 
+import json
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,7 +25,7 @@ from dtcc.ir import parse
 from dtcc.ir.program import Features, Outputs, Program
 from dtcc.ir.walk import depth, leaves, splits
 from dtcc.metrics import complexity
-from dtcc.plots import fitness_plot
+from dtcc.plots import actions_plot, fitness_plot
 from dtcc.policy import LeafStats, Policy
 from dtcc.rl import TestResult, greedy, resolve_leaves
 from dtcc.scoring import test_policy
@@ -49,10 +52,12 @@ def best_policy(config: RunConfig, task: TaskSpec, grammar: Grammar, best: Best,
     features = Features(config.task.features)
     tree = parse(best.phenotype, task.signature)
     actions = {i: greedy(list(row)) for i, row in enumerate(best.q)}
-    resolved = resolve_leaves(tree, actions)
-    program = Program(inputs=program_inputs(task, features), tree=resolved,
-                      outputs=Outputs("discrete", task.actions), features=features,
-                      task_id=task.id, task_kind=task.kind)
+    continuous = task.output_kind == "continuous"
+    resolved = resolve_leaves(tree, actions, slots=continuous)
+    outputs = (Outputs("continuous", task.actions, best.actions, task.action_units)
+               if continuous else Outputs("discrete", task.actions))
+    program = Program(inputs=program_inputs(task, features), tree=resolved, outputs=outputs,
+                      features=features, task_id=task.id, task_kind=task.kind)
     visits = test.leaf_visits if test else {}
     total = sum(visits.values()) or 1
     table = {leaf.id: LeafStats(action=int(getattr(leaf.output, "k", 0)),
@@ -82,6 +87,19 @@ def _provenance(config: RunConfig, grammar: Grammar, best: Best, command: str) -
             "passes": [], "command": command or " ".join(sys.argv)}
 
 
+def _actions_figure(run_dir: RunDir, task: TaskSpec, title: str) -> None:
+    """``actions.png`` from the UMDA history in the run's checkpoint (if it has one)."""
+    try:
+        history = json.loads(run_dir.checkpoint.read_text(encoding="utf-8"))["umda"]["history"]
+    except (OSError, KeyError, TypeError, json.JSONDecodeError):
+        return
+    if history:
+        actions_plot(run_dir.actions_plot, [h["mean"] for h in history],
+                     [h["std"] for h in history], task.actions,
+                     f"{title}\nco-evolved action sets: population mean ± std per slot",
+                     task.action_bounds, task.action_units)
+
+
 def finish(config: RunConfig, run_dir: RunDir, task: TaskSpec, grammar: Grammar, best: Best,
            rows: list[LogRow], command: str = "") -> FinishedRun:
     """Test the best tree; write its policy, the figure, the simplified policy and its code.
@@ -94,9 +112,11 @@ def finish(config: RunConfig, run_dir: RunDir, task: TaskSpec, grammar: Grammar,
     test = test_policy(untested, task, config.test.episodes, config.run.seed, config.test.noise)
     policy = best_policy(config, task, grammar, best, test, command)
     policy.save(run_dir.policy)
+    title = f"{task.id} — {Path(str(grammar.path)).name}"
     fitness_plot(run_dir.plot, [r.generation for r in rows], [r.best for r in rows],
-                 [r.mean for r in rows], f"{task.id} — {Path(str(grammar.path)).name}",
-                 threshold=task.solve_threshold)
+                 [r.mean for r in rows], title, threshold=task.solve_threshold)
+    if task.output_kind == "continuous":
+        _actions_figure(run_dir, task, title)
     simplified = simplify(policy, task, config.test.episodes, config.run.seed)
     simplified.policy.save(run_dir.simplified)
     files = {name: text for target in ("python", "c", "markdown")

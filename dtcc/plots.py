@@ -6,8 +6,9 @@ import os
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
-__all__ = ["fitness_plot"]
+__all__ = ["actions_plot", "fitness_plot"]
 
 
 def fitness_plot(
@@ -35,6 +36,11 @@ def fitness_plot(
     ax.grid(alpha=0.3)
     ax.legend(loc="lower right")
     fig.tight_layout()
+    return _save(fig, plt, path)
+
+
+def _save(fig: Any, plt: Any, path: str | os.PathLike[str]) -> Path:
+    """Write the figure atomically (temporary file in the same directory, then rename)."""
     target = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".png", dir=target.parent)
     os.close(fd)
@@ -45,3 +51,54 @@ def fitness_plot(
         plt.close(fig)
         Path(tmp).unlink(missing_ok=True)
     return target
+
+
+def actions_plot(
+    path: str | os.PathLike[str],
+    means: Sequence[Sequence[Sequence[float]]],
+    stds: Sequence[Sequence[Sequence[float]]],
+    components: Sequence[str],
+    title: str,
+    bounds: Sequence[tuple[float, float]] = (),
+    units: Sequence[str] = (),
+) -> Path:
+    """The co-evolved action values per generation (the thesis' Figures 4.5–4.6).
+
+    Args:
+        path: Where to write the PNG.
+        means: Per generation, the population mean of every (slot, component).
+        stds: Per generation, the population standard deviation, same shape.
+        components: Names of the action components: one panel each.
+        title: Figure title.
+        bounds: ``(low, high)`` per component, drawn as the panel's limits.
+        units: Unit per component for the axis labels ("" for none).
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib import pyplot as plt
+
+    n_slots = len(means[0]) if means else 0
+    fig, axes = plt.subplots(len(components), 1, figsize=(7, 3 * len(components)), dpi=110,
+                             squeeze=False, sharex=True)
+    generations = list(range(len(means)))
+    colours = plt.get_cmap("tab10")
+    for j, (ax, name) in enumerate(zip(axes[:, 0], components, strict=True)):
+        for k in range(n_slots):
+            mean = [g[k][j] for g in means]
+            std = [g[k][j] for g in stds]
+            colour = colours(k % 10)
+            ax.plot(generations, mean, color=colour, linewidth=1.5, label=f"slot {k}")
+            ax.fill_between(generations, [m - s for m, s in zip(mean, std, strict=True)],
+                            [m + s for m, s in zip(mean, std, strict=True)], color=colour,
+                            alpha=0.15, linewidth=0)
+        if j < len(bounds):
+            ax.set_ylim(bounds[j][0] - 0.05, bounds[j][1] + 0.05)
+        unit = units[j] if j < len(units) and units[j] else ""
+        ax.set_ylabel(f"{name} [{unit}]" if unit else name)
+        ax.grid(alpha=0.3)
+    axes[0, 0].set_title(title, fontsize="medium")
+    axes[-1, 0].set_xlabel("generation")
+    axes[0, 0].legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
+    fig.tight_layout()
+    return _save(fig, plt, path)

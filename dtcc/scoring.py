@@ -16,10 +16,16 @@ TEST_SPAWN_KEY = (2,)
 
 def test_policy(policy: Policy, task: TaskSpec, episodes: int, seed: int,
                 noise: float = 0.0) -> TestResult:
-    """Greedy test (learning off) of a resolved policy on ``episodes`` fresh episodes."""
+    """Greedy test (learning off) of a resolved policy on ``episodes`` fresh episodes.
+
+    A continuous policy's ``Slot(k)`` leaves send row ``k`` of its own action table.
+    """
+    outputs = policy.program.outputs
+    table = outputs.table if outputs.kind == "continuous" else None
     with Evaluator(task, None, 1, None, policy.program.features) as evaluator:
         return evaluator.evaluate(policy.program.tree, None, episodes,
-                                  np.random.SeedSequence(seed, spawn_key=TEST_SPAWN_KEY), noise)
+                                  np.random.SeedSequence(seed, spawn_key=TEST_SPAWN_KEY), noise,
+                                  table)
 
 
 test_policy.__test__ = False  # type: ignore[attr-defined]  # not a pytest test

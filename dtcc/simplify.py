@@ -14,7 +14,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from dtcc.ir.nodes import Action, Tree
+from dtcc.ir.nodes import Action, Slot, Tree
 from dtcc.ir.walk import depth, leaves, splits
 from dtcc.metrics import complexity
 from dtcc.passes import algebra, deadcode, merge, visits
@@ -87,7 +87,9 @@ def simplify(policy: Policy, task: TaskSpec, episodes: int = 100, seed: int = 0,
     final = proven
     if not proof_only:
         test_seed = np.random.SeedSequence(seed, spawn_key=TEST_SPAWN_KEY)
-        pruned, _ = visits(proven, task, episodes, test_seed, features=policy.program.features)
+        outputs = policy.program.outputs
+        pruned, _ = visits(proven, task, episodes, test_seed, features=policy.program.features,
+                           table=outputs.table if outputs.kind == "continuous" else None)
         final = merge(pruned)
         names += [f"visits({episodes} episodes, seed {seed})", "merge"]
     program = replace(policy.program, tree=final)
@@ -111,7 +113,8 @@ def simplify(policy: Policy, task: TaskSpec, episodes: int = 100, seed: int = 0,
 
 
 def _action(output: object) -> int | None:
-    return output.k if isinstance(output, Action) else None
+    """A fixed leaf's action index, or slot index for a continuous policy."""
+    return output.k if isinstance(output, Action | Slot) else None
 
 
 def _coverage(counts: dict[int, int]) -> dict[int, float]:

@@ -4,9 +4,11 @@ Layout of a run directory::
 
     config.toml        the resolved configuration, every default written out
     log.csv            one row per generation (rewritten atomically with each checkpoint)
-    checkpoint.json    GE state, best individual and log, written atomically per generation
+    checkpoint.json    GE state (and UMDA state for co-evolution), best individual and log,
+                       written atomically per generation
     best.policy.json   the best tree with learned leaves, test metrics and provenance
     fitness.png        best and mean fitness per generation
+    actions.png        continuous tasks: the co-evolved action values per generation
     simplified.policy.json, policy.py, policy.h, policy.c, policy.md
                        the simplified best policy and what it compiles to
 
@@ -94,6 +96,8 @@ class Checkpoint:
     ge: dict[str, Any]
     best: Best | None
     rows: tuple[LogRow, ...]
+    umda: dict[str, Any] | None = None
+    """The action-set search of a co-evolution run (``UMDA.state()``); None if discrete."""
 
 
 def _fingerprint(config: RunConfig) -> str:
@@ -112,6 +116,7 @@ class RunDir:
         self.checkpoint = self.path / "checkpoint.json"
         self.policy = self.path / "best.policy.json"
         self.plot = self.path / "fitness.png"
+        self.actions_plot = self.path / "actions.png"
         self.simplified = self.path / "simplified.policy.json"
         self.stamp = ""
         """Fingerprint of the configuration this run's checkpoints carry."""
@@ -127,13 +132,16 @@ class RunDir:
 
     def write_checkpoint(self, checkpoint: Checkpoint, row: LogRow) -> None:
         """Persist the state after a generation: checkpoint first, then the log it implies."""
-        write_json(self.checkpoint, {
+        data: dict[str, Any] = {
             "format": CHECKPOINT_FORMAT,
             "config": self.stamp,
             "ge": checkpoint.ge,
             "best": None if checkpoint.best is None else checkpoint.best.to_json(),
             "log": [r.as_list() for r in checkpoint.rows],
-        })
+        }
+        if checkpoint.umda is not None:
+            data["umda"] = checkpoint.umda
+        write_json(self.checkpoint, data)
         write_text(self.log, _csv(checkpoint.rows))
 
     def read_checkpoint(self, config: RunConfig) -> Checkpoint:
@@ -164,12 +172,14 @@ def _read_checkpoint(data: Any, fingerprint: str, where: str) -> Checkpoint:
         if any(len(r) != len(LOG_COLUMNS) for r in data["log"]):
             raise ValueError("log row of the wrong length")
         best = None if data["best"] is None else Best.from_json(data["best"])
-        ge = data["ge"]
+        ge, umda = data["ge"], data.get("umda")
         if not isinstance(ge, dict):
             raise ValueError("ge state is not an object")
+        if umda is not None and not isinstance(umda, dict):
+            raise ValueError("umda state is not an object")
     except (KeyError, TypeError, ValueError, IndexError) as exc:
         raise DtccError(where, f"corrupted checkpoint ({exc})") from None
-    return Checkpoint(ge, best, rows)
+    return Checkpoint(ge, best, rows, umda)
 
 
 def _csv(rows: tuple[LogRow, ...]) -> str:

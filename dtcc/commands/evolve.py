@@ -105,7 +105,8 @@ def _summary(console: Console, run_dir: RunDir, finished: Any) -> None:
     console.print(f"simplified rules: {to_text(tree, names=names)}", soft_wrap=True)
     console.print(report(finished.simplified))
     console.print(removals(finished.simplified), soft_wrap=True)
-    console.print(f"wrote {run_dir.path}/: config.toml log.csv checkpoint.json fitness.png "
+    figures = "fitness.png actions.png" if run_dir.actions_plot.exists() else "fitness.png"
+    console.print(f"wrote {run_dir.path}/: config.toml log.csv checkpoint.json {figures} "
                   "best.policy.json simplified.policy.json "
                   + " ".join(p.name for p in finished.outputs), soft_wrap=True)
 
@@ -122,7 +123,7 @@ def _evolve(
     resume: bool = typer.Option(False, "--resume", help="Continue the run in --out."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress display."),
 ) -> None:
-    """Evolve a decision-tree policy (GE + Q-learning leaves)."""
+    """Evolve a decision-tree policy (GE + Q-learning leaves; continuous: + UMDA_c actions)."""
     cfg = resolve_config(config, grammar, env, {"out": out, "seed": seed, "workers": workers,
                                                 "generations": generations,
                                                 "population": population})

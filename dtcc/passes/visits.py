@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from dtcc.errors import DtccError
-from dtcc.ir.nodes import Action, Leaf, Split, Tree
+from dtcc.ir.nodes import Action, Leaf, Slot, Split, Tree
 from dtcc.ir.program import Features
 from dtcc.ir.walk import leaves, number_leaves
 
@@ -28,20 +28,22 @@ __all__ = ["prune_unvisited", "visits"]
 
 def visits(tree: Tree, task: TaskSpec, episodes: int, seed: int | np.random.SeedSequence,
            leaf_actions: Mapping[int, int] | None = None, *,
-           features: Features | None = None) -> tuple[Tree, dict[int, float]]:
+           features: Features | None = None,
+           table: tuple[tuple[float, ...], ...] | None = None) -> tuple[Tree, dict[int, float]]:
     """Prune never-visited branches after ``episodes`` greedy test episodes.
 
     Args:
         tree: A trained tree: every leaf ``Action(k)``, or ``Learned`` with its action in
             ``leaf_actions``.
-        task: The task to run (discrete actions).
+        task: The task to run (discrete actions, or continuous with ``table``).
         episodes: Test episodes to count visits on (the thesis uses 100).
         seed: Root seed of the test episodes (the test stream, disjoint from training).
         leaf_actions: Greedy action per learned leaf id, if the tree still has learned leaves.
         features: The policy's feature stage (``minmax`` for the oblique grammars).
+        table: A continuous policy's action table; its learned leaves resolve to ``Slot``s.
 
     Returns:
-        The pruned tree with leaves renumbered in pre-order and fixed ``Action`` outputs, and
+        The pruned tree with leaves renumbered in pre-order and fixed outputs, and
         the share of test steps on which each leaf id of the new tree fired.
 
     Raises:
@@ -50,8 +52,9 @@ def visits(tree: Tree, task: TaskSpec, episodes: int, seed: int | np.random.Seed
     # Imported here so that importing dtcc.passes does not import gymnasium.
     from dtcc.rl.fitness import evaluate_greedy, resolve_leaves
 
-    resolved = resolve_leaves(tree, leaf_actions)
-    result = evaluate_greedy(resolved, None, task, episodes, seed, features=features)
+    resolved = resolve_leaves(tree, leaf_actions, slots=table is not None)
+    result = evaluate_greedy(resolved, None, task, episodes, seed, features=features,
+                             table=table)
     pruned = number_leaves(prune_unvisited(resolved, result.leaf_visits))
     # Pre-order survives pruning, so the surviving leaves' counts line up with the new ids.
     kept = [count for count in _leaf_counts(resolved, result.leaf_visits) if count > 0]
@@ -73,8 +76,9 @@ def prune_unvisited(tree: Tree, leaf_visits: Mapping[int, int]) -> Tree:
     for either side (this happens only if no step ran through it at all, e.g. the root of
     a tree that ran zero steps).
     """
-    if not all(isinstance(leaf.output, Action) for leaf in leaves(tree)):
-        raise DtccError("visits", "every leaf must have a fixed action before visit pruning")
+    if not all(isinstance(leaf.output, Action | Slot) for leaf in leaves(tree)):
+        raise DtccError("visits", "every leaf must have a fixed action (or slot) before "
+                        "visit pruning")
 
     def visited(node: Tree) -> int:
         return sum(leaf_visits.get(leaf.id, 0) for leaf in leaves(node))

@@ -4,6 +4,7 @@ from dtcc.rl.closure import Policy, clear_cache, closure_source, compile_tree
 from dtcc.rl.episodes import episode_seeds, generator, seed_sequence
 from dtcc.rl.fitness import (
     INVALID_FITNESS,
+    ActionTable,
     EarlyStopping,
     Evaluator,
     TestResult,
@@ -16,6 +17,7 @@ from dtcc.rl.qlearning import LeafTables, QParams, epsilon_at, greedy, select, u
 
 __all__ = [
     "INVALID_FITNESS",
+    "ActionTable",
     "EarlyStopping",
     "Evaluator",
     "LeafTables",

@@ -3,20 +3,25 @@
 ``Evaluator`` is what a worker process holds: it builds the task's environment once and
 reuses it for every tree it is handed, so a generation costs environment *steps*, not
 environment constructions. ``train`` and ``evaluate_greedy`` are one-shot conveniences.
+
+Continuous tasks (thesis chapter 4) use the same Q-learning over *slots*: each call gets an
+action table (one row of ``s_a`` numbers per slot), the leaves learn which slot to pick, and
+the environment receives ``table[slot]``. The episode loops never know the difference: they
+hand an integer to a step function that looks the row up.
 """
 
 from __future__ import annotations
 
 import statistics
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from types import TracebackType
-from typing import Final, Literal
+from typing import Any, Final, Literal
 
 import numpy as np
 
 from dtcc.errors import ConfigError, DtccError
-from dtcc.ir.nodes import Action, Leaf, Learned, Split, Tree
+from dtcc.ir.nodes import Action, Leaf, Learned, Output, Slot, Split, Tree
 from dtcc.ir.program import Features
 from dtcc.ir.walk import leaves
 from dtcc.rl.closure import compile_tree
@@ -31,8 +36,11 @@ from dtcc.rl.episodes import (
 from dtcc.rl.qlearning import LeafTables, QParams, UniformStream, epsilon_at, greedy
 from dtcc.tasks import TaskSpec, feature_stage
 
-__all__ = ["INVALID_FITNESS", "EarlyStopping", "Evaluator", "TestResult", "TrainResult",
-           "evaluate_greedy", "resolve_leaves", "train"]
+__all__ = ["INVALID_FITNESS", "ActionTable", "EarlyStopping", "Evaluator", "TestResult",
+           "TrainResult", "evaluate_greedy", "resolve_leaves", "train"]
+
+ActionTable = tuple[tuple[float, ...], ...]
+"""Continuous actions, one row of ``s_a`` components per slot (chapter 4's action set)."""
 
 INVALID_FITNESS: Final = -1000.0
 """Fitness of a genotype that maps to no tree (thesis: −10³, far below any real score)."""
@@ -111,37 +119,47 @@ class TestResult:
     steps: int
 
 
-def resolve_leaves(tree: Tree, leaf_actions: Mapping[int, int] | None = None) -> Tree:
-    """The tree with every ``Learned`` leaf replaced by ``Action(leaf_actions[id])``.
+def resolve_leaves(tree: Tree, leaf_actions: Mapping[int, int] | None = None, *,
+                   slots: bool = False) -> Tree:
+    """The tree with every ``Learned`` leaf fixed to ``leaf_actions[id]``.
+
+    Args:
+        tree: The trained tree.
+        leaf_actions: The greedy action (or slot) per learned leaf id.
+        slots: Fix learned leaves to ``Slot(k)`` (continuous tasks) instead of ``Action(k)``.
 
     Raises:
         DtccError: A learned leaf has no action in ``leaf_actions``.
     """
+    fixed: Callable[[int], Output] = Slot if slots else Action
     match tree:
         case Leaf(id=leaf_id, output=Learned()):
             if leaf_actions is None or leaf_id not in leaf_actions:
                 raise DtccError("leaves", f"leaf {leaf_id} is learned but has no action")
-            return Leaf(leaf_id, Action(int(leaf_actions[leaf_id])))
+            return Leaf(leaf_id, fixed(int(leaf_actions[leaf_id])))
         case Leaf():
             return tree
         case Split(test=test, then=then, other=other):
-            return Split(test, resolve_leaves(then, leaf_actions),
-                         resolve_leaves(other, leaf_actions))
+            return Split(test, resolve_leaves(then, leaf_actions, slots=slots),
+                         resolve_leaves(other, leaf_actions, slots=slots))
         case _:
             raise TypeError(f"not a tree node: {type(tree).__name__}")
 
 
-def _fixed_actions(tree: Tree, n_actions: int, learned: int) -> list[int]:
-    """Per leaf id: the ``Action(k)`` of a fixed leaf, ``learned`` for a ``Learned`` one."""
+def _fixed_actions(tree: Tree, n_actions: int, learned: int, slots: bool = False) -> list[int]:
+    """Per leaf id: a fixed leaf's action (or slot), ``learned`` for a ``Learned`` one."""
     rows = [learned] * (max(leaf.id for leaf in leaves(tree)) + 1)
     for leaf in leaves(tree):
         match leaf.output:
             case Learned():
                 pass
-            case Action(k=k) if k < n_actions:
+            case Action(k=k) if k < n_actions and not slots:
+                rows[leaf.id] = k
+            case Slot(k=k) if k < n_actions and slots:
                 rows[leaf.id] = k
             case other:
-                raise DtccError("leaves", f"leaf {leaf.id}: {other} is not a discrete action "
+                kind = "slot" if slots else "discrete action"
+                raise DtccError("leaves", f"leaf {leaf.id}: {other} is not a {kind} "
                                           f"below {n_actions}")
     return rows
 
@@ -159,12 +177,13 @@ class Evaluator:
         """Build the environment and the feature stage.
 
         Raises:
-            DtccError: The task's actions are not discrete (Q-learning leaves pick one of
-                finitely many actions), or ``n_episodes`` is not positive.
+            DtccError: The task's actions are neither discrete nor continuous (Q-learning
+                leaves pick one of finitely many actions or slots), or ``n_episodes`` is
+                not positive.
         """
-        if task.output_kind != "discrete":
-            raise DtccError(f"task {task.id}", "Q-learning leaves need a discrete action space; "
-                            f"this task's outputs are {task.output_kind}")
+        if task.output_kind not in ("discrete", "continuous"):
+            raise DtccError(f"task {task.id}", "Q-learning leaves need discrete actions or "
+                            f"continuous slots; this task's outputs are {task.output_kind}")
         if n_episodes < 1:
             raise ConfigError("n_episodes", f"must be >= 1, got {n_episodes}")
         self.task = task
@@ -174,6 +193,26 @@ class Evaluator:
         self.env = task.make()
         self._stage = feature_stage(task, features)
         self._identity = features is None or features.kind == "identity"
+        self._slots = task.output_kind == "continuous"
+
+    def _decoding(self, table: ActionTable | None) -> tuple[int, Callable[[int], Any]]:
+        """The number of choices a leaf has, and the step function taking that choice.
+
+        Raises:
+            DtccError: A continuous task without an action table (or with rows of the wrong
+                width), or a discrete task given one.
+        """
+        if not self._slots:
+            if table is not None:
+                raise DtccError(f"task {self.task.id}", "a discrete task takes no action table")
+            return self.task.n_actions, self.env.step
+        width = self.task.n_actions
+        if not table or any(len(row) != width for row in table):
+            raise DtccError(f"task {self.task.id}", f"needs an action table of rows of {width} "
+                            "numbers (one per action component)")
+        rows = [np.array(row, dtype=np.float64) for row in table]
+        env_step = self.env.step
+        return len(rows), lambda slot: env_step(rows[slot])
 
     def __enter__(self) -> Evaluator:
         return self
@@ -193,20 +232,23 @@ class Evaluator:
         stage = self._stage
         return lambda obs: policy(stage(obs))
 
-    def fitness(self, tree: Tree | None, seed: int | np.random.SeedSequence) -> float:
+    def fitness(self, tree: Tree | None, seed: int | np.random.SeedSequence,
+                table: ActionTable | None = None) -> float:
         """Algorithm 3's score of a tree, or ``INVALID_FITNESS`` if the genotype gave none."""
-        return INVALID_FITNESS if tree is None else self.train(tree, seed).fitness
+        return INVALID_FITNESS if tree is None else self.train(tree, seed, table).fitness
 
-    def train(self, tree: Tree, seed: int | np.random.SeedSequence) -> TrainResult:
+    def train(self, tree: Tree, seed: int | np.random.SeedSequence,
+              table: ActionTable | None = None) -> TrainResult:
         """Run the training episodes with Q-learning on; see ``train``."""
-        params, es, n_actions = self.qparams, self.early_stopping, self.task.n_actions
+        params, es = self.qparams, self.early_stopping
+        n_actions, step = self._decoding(table)
         fn = self._tree_fn(tree)
-        forced = _fixed_actions(tree, n_actions, -1)
+        forced = _fixed_actions(tree, n_actions, -1, self._slots)
         seed = seed_sequence(seed)  # built once: both streams branch from it
         rng = generator(seed, "q")
         tables = LeafTables.create(len(forced), n_actions, params, rng)
         uniforms = UniformStream(rng)
-        reset, step = self.env.reset, self.env.step
+        reset = self.env.reset
         returns: list[float] = []
         steps, epsilon, stopped = 0, params.epsilon, False
         for k, env_seed in enumerate(episode_seeds(seed, self.n_episodes, "train")):
@@ -229,19 +271,22 @@ class Evaluator:
         )
 
     def evaluate(self, tree: Tree, leaf_actions: Mapping[int, int] | None, episodes: int,
-                 seed: int | np.random.SeedSequence, noise_sigma: float = 0.0) -> TestResult:
+                 seed: int | np.random.SeedSequence, noise_sigma: float = 0.0,
+                 table: ActionTable | None = None) -> TestResult:
         """Greedy test episodes; see ``evaluate_greedy``."""
         if episodes < 1 or not noise_sigma >= 0.0:
             raise ConfigError("test", f"need episodes >= 1 and noise_sigma >= 0, got "
                                       f"{episodes}, {noise_sigma}")
-        actions = _fixed_actions(resolve_leaves(tree, leaf_actions), self.task.n_actions, 0)
+        n_actions, step = self._decoding(table)
+        resolved = resolve_leaves(tree, leaf_actions, slots=self._slots)
+        actions = _fixed_actions(resolved, n_actions, 0, self._slots)
         fn = self._tree_fn(tree)
         counts = [0] * len(actions)
         noise = None
         if noise_sigma > 0.0:
             rng = generator(seed, "noise")
             noise = lambda obs: obs + rng.normal(0.0, noise_sigma, obs.shape)  # noqa: E731
-        reset, step = self.env.reset, self.env.step
+        reset = self.env.reset
         returns, steps = [], 0
         for env_seed in episode_seeds(seed, episodes, "test"):
             obs, _ = reset(seed=env_seed)
@@ -265,27 +310,28 @@ def _test_result(returns: list[float], steps: int, threshold: float,
 
 def train(tree: Tree, task: TaskSpec, qparams: QParams, n_episodes: int,
           seeds: int | np.random.SeedSequence, early_stopping: EarlyStopping | None = None,
-          *, features: Features | None = None) -> TrainResult:
+          *, features: Features | None = None, table: ActionTable | None = None) -> TrainResult:
     """Train a tree's leaves by Q-learning for ``n_episodes`` (Algorithm 3).
 
     Args:
         tree: The tree; ``Learned`` leaves learn, ``Action(k)`` leaves always take ``k``.
-        task: A discrete-action task.
+        task: A discrete-action task, or a continuous one with ``table``.
         qparams: Q-learning hyperparameters.
         n_episodes: Training episodes (n_e), fewer if early stopping triggers.
         seeds: Root seed: the training episodes' reset seeds and the Q-learning Generator
             (initial values, ε decisions) both derive from it.
         early_stopping: Optional stopping rule (thesis LunarLander setup).
         features: Optional feature stage applied to every observation before the tree.
+        table: The action table of a continuous task (leaves learn which row to send).
     """
     with Evaluator(task, qparams, n_episodes, early_stopping, features) as evaluator:
-        return evaluator.train(tree, seeds)
+        return evaluator.train(tree, seeds, table)
 
 
 def evaluate_greedy(tree: Tree, leaf_actions: Mapping[int, int] | None, task: TaskSpec,
                     episodes: int, seed: int | np.random.SeedSequence,
-                    noise_sigma: float = 0.0, *, features: Features | None = None
-                    ) -> TestResult:
+                    noise_sigma: float = 0.0, *, features: Features | None = None,
+                    table: ActionTable | None = None) -> TestResult:
     """Test a tree greedily, learning off, on episodes disjoint from any training episode.
 
     Args:
@@ -297,6 +343,7 @@ def evaluate_greedy(tree: Tree, leaf_actions: Mapping[int, int] | None, task: Ta
         noise_sigma: Standard deviation of Gaussian noise added to every raw observation
             component before the feature stage (robustness tests); 0 for none.
         features: Optional feature stage, as in training.
+        table: The action table of a continuous task; ``Slot(k)`` leaves send row ``k``.
     """
     with Evaluator(task, None, 1, None, features) as evaluator:
-        return evaluator.evaluate(tree, leaf_actions, episodes, seed, noise_sigma)
+        return evaluator.evaluate(tree, leaf_actions, episodes, seed, noise_sigma, table)

@@ -177,8 +177,11 @@ def test_noise_and_features() -> None:
 
 
 def test_clear_errors() -> None:
-    with pytest.raises(DtccError, match="discrete"):
-        Evaluator(get_task("MountainCarContinuous-v0"))
+    with Evaluator(get_task("MountainCarContinuous-v0")) as evaluator, pytest.raises(
+            DtccError, match="needs an action table"):
+        evaluator.train(LEARNED, 0)
+    with pytest.raises(DtccError, match="takes no action table"):
+        train(LEARNED, CART, QParams(), 1, 0, table=((1.0,),))
     with pytest.raises(DtccError, match="leaf 1 is learned"):
         evaluate_greedy(LEARNED, {0: 1}, CART, 1, 0)
     with pytest.raises(DtccError, match="not a discrete action"):

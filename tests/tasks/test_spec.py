@@ -23,6 +23,10 @@ def test_builtin_specs_match_the_real_spaces(task_id: str) -> None:
             assert act_space.n == task.n_actions
         else:
             assert act_space.shape == (task.n_actions,)
+            # UMDA_c clips action sets to exactly the space's own bounds.
+            assert task.action_bounds == tuple(zip(act_space.low.tolist(),
+                                                   act_space.high.tolist(), strict=True))
+            assert len(task.action_units) == task.n_actions
         for spec, low, high in zip(task.inputs, obs_space.low, obs_space.high, strict=True):
             # Bounds are sound: never tighter than the space (infinite where unbounded).
             assert spec.low <= low + 1e-6 and spec.high >= high - 1e-6
@@ -46,6 +50,21 @@ def test_thesis_numbers() -> None:
     assert cont.output_kind == "continuous" and cont.n_actions == 2
     assert cont.make().action_space.shape == (2,)
     assert get_task("MountainCarContinuous-v0").solve_threshold == 90
+    by_id = get_task("LunarLanderContinuous-v3")
+    assert (by_id.inputs, by_id.actions, by_id.action_bounds) == (
+        cont.inputs, cont.actions, cont.action_bounds)
+    assert by_id.output_kind == "continuous" and by_id.solve_threshold == 200
+
+
+def test_continuous_tasks_need_finite_action_bounds() -> None:
+    from dtcc.ir.program import InputSpec
+    from dtcc.tasks import TaskSpec
+
+    with pytest.raises(DtccError, match="needs action_bounds"):
+        TaskSpec("X-v0", (InputSpec("a"),), ("u",), output_kind="continuous")
+    with pytest.raises(DtccError, match="finite"):
+        TaskSpec("X-v0", (InputSpec("a"),), ("u",), output_kind="continuous",
+                 action_bounds=((-math.inf, 1.0),))
 
 
 def test_generic_spec_from_the_spaces() -> None:

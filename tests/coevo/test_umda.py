@@ -1,0 +1,89 @@
+"""UMDA_c^G: sampling, clipping, maximum-likelihood re-estimation, JSON state."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from dtcc.coevo import UMDA, CoevoParams
+from dtcc.errors import ConfigError, DtccError
+
+BOUNDS = ((-1.0, 1.0), (0.0, 2.0))
+PARAMS = CoevoParams(n_actions=3, population=50, selection=5)
+
+
+def _rng(g: int) -> np.random.Generator:
+    return np.random.default_rng(np.random.SeedSequence(9, spawn_key=(3, g)))
+
+
+def test_ask_samples_clipped_sets_of_the_right_shape() -> None:
+    umda = UMDA(PARAMS, BOUNDS)
+    sets = umda.ask(_rng(0))
+    assert len(sets) == 50 and all(len(s) == 3 and all(len(r) == 2 for r in s) for s in sets)
+    values = np.array(sets)
+    assert values[..., 0].min() == -1.0 and values[..., 0].max() == 1.0  # N(0,1) gets clipped
+    assert values[..., 1].min() == 0.0 and values[..., 1].max() <= 2.0
+    assert all(isinstance(v, float) for v in np.ravel(sets).tolist())
+
+
+def test_tell_estimates_mean_and_std_of_the_best_k() -> None:
+    umda = UMDA(PARAMS, BOUNDS)
+    sets = np.array(umda.ask(_rng(0)))
+    fitness = [-abs(s[0][0] - 0.5) for s in sets]  # prefers slot 0, component 0 near 0.5
+    umda.tell(fitness)
+    best = sets[np.argsort(-np.array(fitness), kind="stable")[:5]]
+    assert np.array_equal(umda.mean, best.mean(axis=0))
+    assert np.array_equal(umda.std, best.std(axis=0))  # 1/k, not 1/(k-1)
+    assert abs(umda.mean[0][0] - 0.5) < 0.2 and umda.std[0][0] < 0.2
+
+
+def test_the_search_converges_on_a_separable_target() -> None:
+    umda = UMDA(CoevoParams(n_actions=2, population=40, selection=8), BOUNDS)
+    target = np.array([[0.3, 1.5], [-0.7, 0.2]])
+    for g in range(30):
+        sets = np.array(umda.ask(_rng(g)))
+        umda.tell([-float(np.sum((s - target) ** 2)) for s in sets])
+    assert np.allclose(umda.mean, target, atol=0.05)
+    assert len(umda.history) == 30 and umda.generation == 30
+
+
+def test_state_round_trips_through_json_and_resumes_identically() -> None:
+    whole = UMDA(PARAMS, BOUNDS)
+    part = UMDA(PARAMS, BOUNDS)
+    for g in range(3):
+        for umda in (whole, part):
+            sets = umda.ask(_rng(g))
+            umda.tell([sum(r[1] for r in s) for s in sets])
+    resumed = UMDA.from_state(PARAMS, BOUNDS, json.loads(json.dumps(part.state())))
+    assert resumed.state() == whole.state()
+    assert resumed.ask(_rng(3)) == whole.ask(_rng(3))
+
+
+def test_protocol_errors_and_bad_state() -> None:
+    umda = UMDA(PARAMS, BOUNDS)
+    with pytest.raises(DtccError, match="without ask"):
+        umda.tell([0.0] * 50)
+    umda.ask(_rng(0))
+    with pytest.raises(DtccError, match="twice"):
+        umda.ask(_rng(0))
+    with pytest.raises(DtccError, match="between generations"):
+        umda.state()
+    with pytest.raises(DtccError, match="50 finite"):
+        umda.tell([0.0] * 49)
+    with pytest.raises(DtccError, match="does not fit"):
+        UMDA.from_state(CoevoParams(n_actions=4), BOUNDS, UMDA(PARAMS, BOUNDS).state())
+    with pytest.raises(DtccError, match="corrupted"):
+        UMDA.from_state(PARAMS, BOUNDS, {"format": "dtcc.umda/1"})
+
+
+def test_params_are_validated() -> None:
+    with pytest.raises(ConfigError, match="coevo.selection"):
+        CoevoParams(population=5, selection=6)
+    with pytest.raises(ConfigError, match="coevo.n_pairs"):
+        CoevoParams(n_pairs=0)
+    with pytest.raises(ConfigError, match="coevo.init_std"):
+        CoevoParams(init_std=-1.0)
+    assert (CoevoParams().population, CoevoParams().selection, CoevoParams().n_actions) == (
+        100, 10, 8)  # Table 4.2

@@ -21,6 +21,7 @@ from dtcc.errors import ConfigError
 from dtcc.evolve import Best, LogRow, Reporter, evolve
 from dtcc.finish import finish
 from dtcc.ir import to_text
+from dtcc.tabular.cli import evolve_command, is_tabular_config
 from dtcc.workspace import RunDir, grammar_for, task_for
 
 __all__ = ["RichReporter", "register", "resolve_config"]
@@ -123,7 +124,19 @@ def _evolve(
     resume: bool = typer.Option(False, "--resume", help="Continue the run in --out."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress display."),
 ) -> None:
-    """Evolve a decision-tree policy (GE + Q-learning leaves; continuous: + UMDA_c actions)."""
+    """Evolve a decision-tree policy (GE + Q-learning leaves; continuous: + UMDA_c actions).
+
+    A config with ``[task] kind = "tabular"`` evolves a classifier on a CSV table instead.
+    """
+    command = "dtcc " + shlex.join(sys.argv[1:])
+    if config is not None and is_tabular_config(config):
+        if grammar is not None or env is not None or population is not None:
+            raise ConfigError("dtcc evolve", "--grammar, --env and --population do not apply "
+                              "to tabular configs (set them in the TOML)")
+        evolve_command(config, out, resume=resume, workers=workers, seed=seed,
+                       generations=generations, command=command,
+                       console=Console(quiet=quiet))
+        return
     cfg = resolve_config(config, grammar, env, {"out": out, "seed": seed, "workers": workers,
                                                 "generations": generations,
                                                 "population": population})
@@ -140,7 +153,6 @@ def _evolve(
     if outcome.best is None:
         raise ConfigError(str(run_dir.path), "no valid individual was found; the genotype "
                           "may be too short for the grammar")
-    command = "dtcc " + shlex.join(sys.argv[1:])
     finished = finish(cfg, run_dir, task, grammar_obj, outcome.best, outcome.rows, command)
     _summary(Console(quiet=quiet), run_dir, finished)
 

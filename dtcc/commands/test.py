@@ -12,6 +12,7 @@ from rich.table import Table
 from dtcc.errors import ConfigError
 from dtcc.policy import load
 from dtcc.scoring import test_policy
+from dtcc.tabular.cli import test_command
 from dtcc.tasks import get_task
 
 __all__ = ["register"]
@@ -23,11 +24,17 @@ def _test(
     seed: int = typer.Option(0, "--seed", help="Seed of the test episode stream."),
     noise: float = typer.Option(0.0, "--noise", help="σ of Gaussian input noise."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
+    data: Path | None = typer.Option(None, "--data", help="CSV table (tabular policies)."),
 ) -> None:
-    """Test a policy greedily (learning off) and report its returns."""
+    """Test a policy greedily (learning off), or score a tabular one on a CSV table."""
+    if data is not None:
+        test_command(policy_path, data, as_json=as_json)
+        return
     if episodes < 1 or noise < 0:
         raise ConfigError("dtcc test", "need --episodes >= 1 and --noise >= 0")
     policy = load(policy_path)
+    if policy.program.task_kind == "tabular":
+        raise ConfigError("dtcc test", f"{policy_path} is a tabular policy: give --data FILE")
     task = get_task(policy.program.task_id)
     result = test_policy(policy, task, episodes, seed, noise)
     summary = {"mean": result.mean, "std": result.std, "min": result.min, "max": result.max,

@@ -19,7 +19,7 @@ from dtcc.emit.printers import format_float
 from dtcc.emit.prose import Phrase, describe, number, symbols
 from dtcc.ir.nodes import Action, Compare, Leaf, Output, Slot, Split, Tree, Value
 from dtcc.ir.program import Program
-from dtcc.ir.walk import splits
+from dtcc.ir.walk import leaves, splits
 from dtcc.policy import LeafStats, Policy
 
 __all__ = ["emit_markdown", "md", "mermaid_label"]
@@ -48,16 +48,31 @@ def _code(text: str) -> str:
     return f"{fence}{pad}{text}{pad}{fence}"
 
 
+def _components(program: Program, esc: Any) -> tuple[list[str], list[str]]:
+    """Names (``output i`` where the task has none) and units of the continuous components."""
+    outputs = program.outputs
+    width = len(outputs.table[0]) if outputs.table else 0
+    names = [str(esc(outputs.names[j].replace("_", " "))) if j < len(outputs.names)
+             and outputs.names[j].strip() else f"output {j}" for j in range(width)]
+    units = [str(esc(outputs.units[j])) if j < len(outputs.units) else "" for j in range(width)]
+    return names, units
+
+
+def _slot_suffix(output: Output) -> str:
+    """`` (slot k)`` after a continuous leaf's action, outside the bold words."""
+    return f" (slot {output.k})" if isinstance(output, Slot) else ""
+
+
 def _output_words(output: Output, program: Program, esc: Any) -> str:
     match output:
         case Action(k=k):
             # Identifiers such as push_left read as words in prose: "push left".
             return str(esc(action_names(program)[k].replace("_", " ")))
         case Slot(k=k):
-            units = program.outputs.units
-            parts = [number(v) + (f" {esc(units[j])}" if j < len(units) and units[j] else "")
-                     for j, v in enumerate(program.outputs.table[k])]
-            return f"output ({', '.join(parts)}) (slot {k})"
+            names, units = _components(program, esc)
+            return ", ".join(f"{name} = {number(v)}" + (f" {unit}" if unit else "")
+                             for name, unit, v in zip(names, units, program.outputs.table[k],
+                                                      strict=True))
         case Value(v=v):
             return f"value {number(v)}"
         case _:
@@ -103,8 +118,8 @@ def _rules(policy: Policy, program: Program, phrases: dict[Compare, Phrase]) -> 
                 mark = "[^nan]" if footnote else ""
                 then = _output_words(output, program, md)
                 stats = _stats(policy.leaves.get(leaf_id), program)
-                lines.append(f"{len(lines) + 1}. {cond} THEN **{then}**{mark} (leaf {leaf_id})"
-                             f"{stats}")
+                lines.append(f"{len(lines) + 1}. {cond} THEN **{then}**{mark}"
+                             f"{_slot_suffix(output)} (leaf {leaf_id}){stats}")
             case Split(then=then, other=other):
                 phrase = phrases[node.test]
                 stack.append((other, [*path, phrase.no], footnote or not phrase.exact_else))
@@ -123,7 +138,8 @@ def _mermaid(program: Program) -> list[str]:
         node, node_id = stack.pop()
         match node:
             case Leaf(id=leaf_id, output=output):
-                text = mermaid_label(f"{_output_words(output, program, str)} (leaf {leaf_id})")
+                words = _output_words(output, program, str) + _slot_suffix(output)
+                text = mermaid_label(f"{words} (leaf {leaf_id})")
                 lines.append(f'    {node_id}["{text}"]')
             case Split(test=test, then=then, other=other):
                 label = mermaid_label(describe(test, program, str).yes)
@@ -171,6 +187,43 @@ def _provenance(policy: Policy) -> list[tuple[str, str]]:
             ("evolved with dtcc", code("dtcc_version")), ("rule sheet by dtcc", _code(version()))]
 
 
+def _header(name: str, unit: str) -> str:
+    """``name [unit]`` (escaped text); a unit such as ``^nan`` must not read as a footnote."""
+    if not unit:
+        return name
+    guard = "\\" if unit.startswith("^") else ""
+    return f"{name} [{guard}{unit}]"
+
+
+def _share(policy: Policy, used: list[int]) -> str:
+    """Summed coverage of ``used``; ``≥`` when some of them have none recorded."""
+    known = [c for leaf_id in used if (stats := policy.leaves.get(leaf_id)) is not None
+             and (c := stats.coverage) is not None]
+    if not known:
+        return DASH
+    bound = "" if len(known) == len(used) else "≥ "
+    return f"{bound}{number(100.0 * math.fsum(known))} %"
+
+
+def _actions(policy: Policy, program: Program) -> dict[str, Any] | None:
+    """The continuous action table: every slot, its components, the leaves that use it."""
+    if program.outputs.kind != "continuous":
+        return None
+    names, units = _components(program, md)
+    users: dict[int, list[int]] = {}
+    for leaf in leaves(program.tree):
+        if isinstance(leaf.output, Slot):
+            users.setdefault(leaf.output.k, []).append(leaf.id)
+    rows = []
+    for k, row in enumerate(program.outputs.table):
+        used = sorted(users.get(k, []))
+        rows.append([str(k), *(number(v) for v in row),
+                     ", ".join(map(str, used)) or DASH, _share(policy, used)])
+    header = ["slot", *(_header(n, u) for n, u in zip(names, units, strict=True)),
+              "used by leaves", "coverage"]
+    return {"header": header, "rows": rows}
+
+
 def emit_markdown(policy: Policy, program: Program, name: str) -> dict[str, str]:
     """Render the rule sheet of ``program`` (resolved, from ``policy``) as ``{name}.md``.
 
@@ -186,6 +239,7 @@ def emit_markdown(policy: Policy, program: Program, name: str) -> dict[str, str]
         "name": md(name),
         "metrics": [(label, value) for label, value in metric_rows(policy, program)],
         "legend": _legend(program),
+        "actions": _actions(policy, program),
         "rules": _rules(policy, program, phrases),
         "footnote": any(not p.exact_else for p in phrases.values()),
         "mermaid": _mermaid(program),

@@ -90,23 +90,22 @@ def test_resume_extends_a_finished_run_exactly(tmp_path: Path) -> None:
 
 @pytest.mark.e2e
 def test_sigkill_then_resume_ends_identical(tmp_path: Path) -> None:
-    reference = _config(tmp_path, n_p=16, generations=6, out="ref")
+    reference = _config(tmp_path, n_p=16, generations=16, out="ref")
     assert main(["evolve", str(reference), "--quiet"]) == 0
-    killed = _config(tmp_path, n_p=16, generations=6, out="killed")
+    killed = _config(tmp_path, n_p=16, generations=16, out="killed")
     cmd = [sys.executable, "-m", "dtcc.cli", "evolve", str(killed), "--quiet"]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     checkpoint = tmp_path / "killed" / "checkpoint.json"
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and proc.poll() is None:
-        if checkpoint.exists() and len(json.loads(checkpoint.read_text())["log"]) >= 2:
+        if checkpoint.exists() and len(json.loads(checkpoint.read_text())["log"]) >= 1:
             break
         time.sleep(0.01)
-    if proc.poll() is not None:
-        pytest.skip("the run finished before it could be killed")
+    assert proc.poll() is None, "the run ended before it could be killed mid-way"
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
     generations_done = len(json.loads(checkpoint.read_text())["log"])
-    assert generations_done < 7
+    assert generations_done < 17
     assert main(["evolve", str(killed), "--resume", "--quiet"]) == 0
     assert _final(tmp_path / "ref") == _final(tmp_path / "killed")
     ref = json.loads((tmp_path / "ref" / "best.policy.json").read_text())

@@ -4,7 +4,8 @@ One rule per leaf, read from the root: ``IF … AND … THEN …`` with each els
 spelled as the opposite comparison (footnoted: NaN takes the else branch, which the words
 cannot say), the leaf's coverage and visits when known (for a tabular model: the training
 rows of each class that reach the leaf), for a continuous policy its action table (units,
-the leaves using each slot, their summed coverage), a Mermaid flowchart of the same tree, and the provenance that lets anyone reproduce it.
+the leaves using each slot, their summed coverage), a Mermaid flowchart of the same tree,
+and the provenance that lets anyone reproduce it.
 """
 
 from __future__ import annotations

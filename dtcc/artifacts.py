@@ -37,9 +37,15 @@ def write_text(path: str | os.PathLike[str], text: str) -> Path:
     return target
 
 
-def write_json(path: str | os.PathLike[str], obj: Any) -> Path:
-    """Write ``obj`` as indented JSON atomically; floats keep their 17-digit repr."""
-    return write_text(path, json.dumps(obj, indent=2, allow_nan=False) + "\n")
+def write_json(path: str | os.PathLike[str], obj: Any, indent: int | None = 2) -> Path:
+    """Write ``obj`` as JSON atomically; floats keep their 17-digit repr.
+
+    ``indent=None`` writes compactly with the C encoder, several times faster: checkpoints,
+    written every generation with a whole population, use it.
+    """
+    text = json.dumps(obj, indent=indent, allow_nan=False,
+                      separators=None if indent is not None else (",", ":"))
+    return write_text(path, text + "\n")
 
 
 def ensure_writable_dir(path: str | os.PathLike[str]) -> Path:

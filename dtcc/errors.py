@@ -17,6 +17,17 @@ class DtccError(Exception):
         self.where = where
         self.what = what
 
+    def __reduce__(self) -> tuple[object, ...]:
+        # Errors raised in worker processes come back pickled; subclasses reorder __init__'s
+        # arguments, so rebuild from the two fields rather than from ``args``.
+        return (_rebuild, (type(self), self.where, self.what))
+
+
+def _rebuild(cls: type[DtccError], where: str, what: str) -> DtccError:
+    error = cls.__new__(cls)
+    DtccError.__init__(error, where, what)
+    return error
+
 
 class GrammarError(DtccError):
     """A BNF grammar file that cannot be loaded, or a genotype it cannot map."""

@@ -42,12 +42,12 @@ _GE, _INDIVIDUAL = 0, 1
 
 @dataclass(frozen=True, slots=True)
 class Job:
-    """One fitness evaluation: a tree (None for an invalid genotype) and its seed.
+    """One fitness evaluation: a phenotype (None for an invalid genotype) and its seed.
 
     ``table`` is the action set a continuous task's slots index (co-evolution), else None.
     """
 
-    tree: Tree | None
+    phenotype: str | None
     seed: np.random.SeedSequence
     table: ActionTable | None = None
 
@@ -71,6 +71,7 @@ class FitnessWorker:
         early = EarlyStopping(delta) if delta else None
         self._evaluator = Evaluator(task, config.qlearning, config.fitness.episodes, early,
                                     Features(config.task.features))
+        self._trees = TreeCache(task, config.grammar.path)
 
     def close(self) -> None:
         """Release the environment."""
@@ -78,9 +79,10 @@ class FitnessWorker:
 
     def __call__(self, job: Job) -> Evaluation:
         """Train the job's tree and report its fitness (−1000 for an invalid genotype)."""
-        if job.tree is None:
+        if job.phenotype is None:
             return Evaluation(INVALID_FITNESS)
-        result: TrainResult = self._evaluator.train(job.tree, job.seed, job.table)
+        tree = self._trees(job.phenotype)
+        result: TrainResult = self._evaluator.train(tree, job.seed, job.table)
         return Evaluation(result.fitness, result.q, result.visits, result.steps)
 
 
@@ -195,29 +197,41 @@ class StopFlag:
 
 
 class Mapper:
-    """Genotype → tree, with phenotype caching (populations repeat phenotypes a lot)."""
+    """Genotype → phenotype text in the parent; parsing happens in the workers."""
 
-    def __init__(self, grammar: Grammar, task: TaskSpec, max_wraps: int) -> None:
-        self.grammar, self.task, self.max_wraps = grammar, task, max_wraps
+    def __init__(self, grammar: Grammar, max_wraps: int) -> None:
+        self.grammar, self.max_wraps = grammar, max_wraps
+
+    def __call__(self, genotype: np.ndarray[Any, Any]) -> str | None:
+        """The phenotype, or None for a genotype that maps to nothing."""
+        mapping = self.grammar.map(genotype, max_wraps=self.max_wraps)
+        return None if mapping is None else mapping.phenotype
+
+
+class TreeCache:
+    """Phenotype text → typed tree, cached (populations repeat phenotypes a lot).
+
+    It lives in each worker, so the parsing — a large share of a generation's cost for
+    1024-codon genotypes — runs in parallel rather than in the parent.
+    """
+
+    def __init__(self, task: TaskSpec, grammar_name: str) -> None:
+        self.task, self.grammar_name = task, grammar_name
         self._cache: dict[str, Tree] = {}
 
-    def __call__(self, genotype: np.ndarray[Any, Any]) -> tuple[str, Tree] | None:
-        """The phenotype and its tree, or None for a genotype that maps to nothing."""
-        mapping = self.grammar.map(genotype, max_wraps=self.max_wraps)
-        if mapping is None:
-            return None
-        text = mapping.phenotype
+    def __call__(self, text: str) -> Tree:
+        """The tree of a phenotype (an error naming the grammar if the DSL rejects it)."""
         tree = self._cache.get(text)
         if tree is None:
             try:
                 tree = parse(text, self.task.signature)
             except DtccError as exc:
-                raise DtccError(f"grammar {self.grammar.path}",
+                raise DtccError(f"grammar {self.grammar_name}",
                                 f"produced a phenotype the policy DSL rejects: {exc}") from exc
             if len(self._cache) > 50_000:
                 self._cache.clear()
             self._cache[text] = tree
-        return text, tree
+        return tree
 
 
 def log_row(generation: int, fitness: list[float], results: list[Evaluation],
@@ -244,14 +258,13 @@ def _generation(ge: GrammaticalEvolution, mapper: Mapper, executor: Any, config:
         rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(_GE, index)))
         genotypes = ge.ask(rng)
     mapped = [mapper(g) for g in genotypes]
-    jobs = [Job(m[1] if m else None,
-                np.random.SeedSequence(seed, spawn_key=(_INDIVIDUAL, index, i)))
+    jobs = [Job(m, np.random.SeedSequence(seed, spawn_key=(_INDIVIDUAL, index, i)))
             for i, m in enumerate(mapped)]
     results: list[Evaluation] = map_jobs(executor, jobs, on_result=reporter.evaluated)
     ge.tell([r.fitness for r in results])
     for result, m, genotype in zip(results, mapped, genotypes, strict=True):
         if m is not None and (best is None or result.fitness > best.fitness):
-            best = Best(result.fitness, [int(c) for c in genotype], m[0], index, result.q,
+            best = Best(result.fitness, [int(c) for c in genotype], m, index, result.q,
                         result.visits)
     return results, best
 
@@ -274,7 +287,7 @@ def evolve(config: RunConfig, run_dir: RunDir, *, resume: bool = False,
         raise ConfigError("coevo", f"co-evolves continuous action sets, but {task.id}'s "
                           "actions are discrete; remove the [coevo] table")
     grammar = grammar_for(config, task)
-    mapper = Mapper(grammar, task, config.grammar.max_wraps)
+    mapper = Mapper(grammar, config.grammar.max_wraps)
     state = run_dir.read_checkpoint(config) if resume else None
     if state is None:
         run_dir.start(config)

@@ -38,6 +38,10 @@ def _run(job: Any) -> Any:
     return _WORKER(job)
 
 
+def _run_chunk(jobs: list[Any]) -> list[Any]:
+    return [_run(job) for job in jobs]
+
+
 class SerialExecutor(Executor):
     """Runs every job at submission, in this process; the default for one worker."""
 
@@ -103,9 +107,17 @@ def map_jobs(
             if on_result is not None:
                 on_result(1)
         return results
-    futures = [executor.submit(_run, job) for job in jobs]
+    batch = list(jobs)
+    # A few chunks per worker: one round trip per chunk instead of per job (a CartPole
+    # evaluation early in a run costs about a millisecond, the same as its IPC), while
+    # still balancing uneven jobs across workers.
+    workers = getattr(executor, "_max_workers", 2) or 2
+    size = max(1, -(-len(batch) // (16 * workers)))
+    chunks = [batch[i:i + size] for i in range(0, len(batch), size)]
+    futures = [executor.submit(_run_chunk, chunk) for chunk in chunks]
     for future in futures:
-        results.append(future.result())
+        done = future.result()
+        results.extend(done)
         if on_result is not None:
-            on_result(1)
+            on_result(len(done))
     return results

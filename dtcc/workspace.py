@@ -141,7 +141,7 @@ class RunDir:
         }
         if checkpoint.umda is not None:
             data["umda"] = checkpoint.umda
-        write_json(self.checkpoint, data)
+        write_json(self.checkpoint, data, indent=None)
         write_text(self.log, _csv(checkpoint.rows))
 
     def read_checkpoint(self, config: RunConfig) -> Checkpoint:

@@ -82,13 +82,13 @@ def _ask(state: _State, seed: int) -> tuple[list[Any], list[ActionTable]]:
 
 
 def _update_best(best: Best | None, pairs: list[Pair], results: list[Evaluation],
-                 mapped: list[tuple[str, Any] | None], genotypes: list[Any],
+                 mapped: list[str | None], genotypes: list[Any],
                  sets: list[ActionTable], generation: int) -> Best | None:
     """The best pair so far: a pair must beat the incumbent strictly (earlier pairs win ties)."""
     for (t, s), result in zip(pairs, results, strict=True):
         m = mapped[t]
         if m is not None and (best is None or result.fitness > best.fitness):
-            best = Best(result.fitness, [int(c) for c in genotypes[t]], m[0], generation,
+            best = Best(result.fitness, [int(c) for c in genotypes[t]], m, generation,
                         result.q, result.visits, sets[s])
     return best
 
@@ -104,9 +104,8 @@ def _generation(state: _State, mapper: Mapper, executor: Any, config: RunConfig,
     params = config.coevo or CoevoParams()
     genotypes, sets = _ask(state, seed)
     mapped = [mapper(g) for g in genotypes]
-    trees = [None if m is None else m[1] for m in mapped]
     pairs = make_pairs(len(genotypes), len(sets), params.n_pairs, _rng(seed, _PAIRING, index))
-    jobs = [Job(trees[t], np.random.SeedSequence(seed, spawn_key=(_PAIR, index, p)), sets[s])
+    jobs = [Job(mapped[t], np.random.SeedSequence(seed, spawn_key=(_PAIR, index, p)), sets[s])
             for p, (t, s) in enumerate(pairs)]
     results: list[Evaluation] = map_jobs(executor, jobs, on_result=reporter.evaluated)
     tree_fitness, set_fitness = pair_fitness(
@@ -142,7 +141,7 @@ def coevolve(config: RunConfig, run_dir: RunDir, *, resume: bool = False,
     config = with_coevo(config)
     params = config.coevo or CoevoParams()
     task = task_for(config)
-    mapper = Mapper(grammar_for(config, task), task, config.grammar.max_wraps)
+    mapper = Mapper(grammar_for(config, task), config.grammar.max_wraps)
     state, rows = _restore(config, run_dir, task, resume)
     elapsed0, started = (rows[-1].seconds if rows else 0.0), clock()
     total = config.run.generations + 1

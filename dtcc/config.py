@@ -37,6 +37,7 @@ __all__ = [
     "dump_toml",
     "from_dict",
     "load",
+    "read_toml",
 ]
 
 
@@ -225,16 +226,21 @@ def from_dict(data: dict[str, Any], base_dir: str = ".", source: str = "config")
     return RunConfig(**sections, **optional, base_dir=base_dir)
 
 
-def load(path: str | Path) -> RunConfig:
-    """Read a TOML experiment file; relative paths in it resolve against its directory."""
+def read_toml(path: str | Path) -> dict[str, Any]:
+    """The parsed TOML of an experiment file; one clear error if unreadable or invalid."""
     file = Path(path)
     try:
-        data = tomllib.loads(file.read_text(encoding="utf-8"))
+        return tomllib.loads(file.read_text(encoding="utf-8"))
     except OSError as exc:
         raise ConfigError(str(file), f"cannot read ({exc.strerror})") from exc
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(str(file), f"not valid TOML ({exc})") from exc
-    return from_dict(data, base_dir=str(file.resolve().parent), source=str(file))
+
+
+def load(path: str | Path) -> RunConfig:
+    """Read a TOML experiment file; relative paths in it resolve against its directory."""
+    file = Path(path)
+    return from_dict(read_toml(file), base_dir=str(file.resolve().parent), source=str(file))
 
 
 def _toml_value(value: Any) -> str:

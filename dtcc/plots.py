@@ -8,7 +8,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-__all__ = ["actions_plot", "fitness_plot"]
+__all__ = ["actions_plot", "fitness_plot", "save_figure"]
 
 
 def fitness_plot(
@@ -36,11 +36,13 @@ def fitness_plot(
     ax.grid(alpha=0.3)
     ax.legend(loc="lower right")
     fig.tight_layout()
-    return _save(fig, plt, path)
+    return save_figure(fig, path)
 
 
-def _save(fig: Any, plt: Any, path: str | os.PathLike[str]) -> Path:
+def save_figure(fig: Any, path: str | os.PathLike[str]) -> Path:
     """Write the figure atomically (temporary file in the same directory, then rename)."""
+    from matplotlib import pyplot as plt
+
     target = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".png", dir=target.parent)
     os.close(fd)
@@ -101,4 +103,4 @@ def actions_plot(
     axes[-1, 0].set_xlabel("generation")
     axes[0, 0].legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
     fig.tight_layout()
-    return _save(fig, plt, path)
+    return save_figure(fig, path)

@@ -10,13 +10,12 @@ run directory. The sections are ``[task]`` (``kind = "tabular"``), ``[grammar]``
 from __future__ import annotations
 
 import dataclasses
-import tomllib
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
-from dtcc.config import _build, _toml_value
+from dtcc.config import _build, _toml_value, read_toml
 from dtcc.errors import ConfigError
 from dtcc.tabular.scoring import Objective
 from dtcc.tasks.tabular import Problem
@@ -203,13 +202,7 @@ def load_tabular_config(path: str | Path) -> TabularConfig:
         ConfigError: unreadable file, invalid TOML, unknown key, wrong type or bad value.
     """
     file = Path(path)
-    try:
-        data = tomllib.loads(file.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise ConfigError(str(file), f"cannot read ({exc.strerror})") from exc
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(str(file), f"not valid TOML ({exc})") from exc
-    return from_dict(data, base_dir=str(file.resolve().parent), source=str(file))
+    return from_dict(read_toml(file), base_dir=str(file.resolve().parent), source=str(file))
 
 
 def _table(obj: Any) -> list[str]:

@@ -3,27 +3,13 @@
 from __future__ import annotations
 
 import os
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from dtcc.plots import save_figure
+
 __all__ = ["leaf_histograms", "pareto_plot"]
-
-
-def _save(fig: Any, path: str | os.PathLike[str]) -> Path:
-    from matplotlib import pyplot as plt
-
-    target = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".png", dir=target.parent)
-    os.close(fd)
-    try:
-        fig.savefig(tmp, format="png")
-        os.replace(tmp, target)
-    finally:
-        plt.close(fig)
-        Path(tmp).unlink(missing_ok=True)
-    return target
 
 
 def _pyplot() -> Any:
@@ -56,7 +42,7 @@ def pareto_plot(path: str | os.PathLike[str], axes: tuple[str, str],
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def leaf_histograms(path: str | os.PathLike[str], classes: Sequence[str],
@@ -79,4 +65,4 @@ def leaf_histograms(path: str | os.PathLike[str], classes: Sequence[str],
         ax.set_title(label, fontsize=8)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    return _save(fig, path)
+    return save_figure(fig, path)

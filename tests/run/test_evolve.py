@@ -1,11 +1,6 @@
 """The evolve loop on the real CartPole-v1: determinism, workers, resume after SIGKILL."""
 
 import json
-import os
-import signal
-import subprocess
-import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -14,6 +9,7 @@ from dtcc.cli import main
 from dtcc.config import load
 from dtcc.evolve import evolve
 from dtcc.workspace import RunDir
+from tests.runs import final_state, interrupt_after_first_checkpoint, kill_after_first_checkpoint
 
 TINY = """
 [task]
@@ -41,18 +37,12 @@ def _config(tmp_path: Path, n_p: int = 8, generations: int = 3, out: str = "run"
     return path
 
 
-def _final(run: Path) -> dict:
-    data = json.loads((run / "checkpoint.json").read_text())
-    return {"ge": data["ge"], "best": data["best"],
-            "log": [row[:-1] for row in data["log"]]}  # wall seconds differ
-
-
 @pytest.mark.e2e
 def test_one_and_two_workers_give_the_same_run(tmp_path: Path) -> None:
     for workers in (1, 2):
         assert main(["evolve", str(_config(tmp_path, out=f"w{workers}")), "--workers",
                      str(workers), "--quiet"]) == 0
-    assert _final(tmp_path / "w1") == _final(tmp_path / "w2")
+    assert final_state(tmp_path / "w1") == final_state(tmp_path / "w2")
     p1 = json.loads((tmp_path / "w1" / "best.policy.json").read_text())
     p2 = json.loads((tmp_path / "w2" / "best.policy.json").read_text())
     assert p1["metrics"] == p2["metrics"] and p1["tree"] == p2["tree"]
@@ -85,7 +75,7 @@ def test_resume_extends_a_finished_run_exactly(tmp_path: Path) -> None:
     longer = load(_config(tmp_path, generations=4, out="part"))
     outcome = evolve(longer, RunDir(longer.run.out), resume=True)
     assert outcome.finished
-    assert _final(tmp_path / "whole") == _final(tmp_path / "part")
+    assert final_state(tmp_path / "whole") == final_state(tmp_path / "part")
 
 
 @pytest.mark.e2e
@@ -93,21 +83,11 @@ def test_sigkill_then_resume_ends_identical(tmp_path: Path) -> None:
     reference = _config(tmp_path, n_p=16, generations=16, out="ref")
     assert main(["evolve", str(reference), "--quiet"]) == 0
     killed = _config(tmp_path, n_p=16, generations=16, out="killed")
-    cmd = [sys.executable, "-m", "dtcc.cli", "evolve", str(killed), "--quiet"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     checkpoint = tmp_path / "killed" / "checkpoint.json"
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and proc.poll() is None:
-        if checkpoint.exists() and len(json.loads(checkpoint.read_text())["log"]) >= 1:
-            break
-        time.sleep(0.01)
-    assert proc.poll() is None, "the run ended before it could be killed mid-way"
-    os.kill(proc.pid, signal.SIGKILL)
-    proc.wait()
-    generations_done = len(json.loads(checkpoint.read_text())["log"])
+    generations_done = kill_after_first_checkpoint(killed, checkpoint)
     assert generations_done < 17
     assert main(["evolve", str(killed), "--resume", "--quiet"]) == 0
-    assert _final(tmp_path / "ref") == _final(tmp_path / "killed")
+    assert final_state(tmp_path / "ref") == final_state(tmp_path / "killed")
     ref = json.loads((tmp_path / "ref" / "best.policy.json").read_text())
     res = json.loads((tmp_path / "killed" / "best.policy.json").read_text())
     assert ref["metrics"] == res["metrics"]
@@ -116,15 +96,9 @@ def test_sigkill_then_resume_ends_identical(tmp_path: Path) -> None:
 @pytest.mark.e2e
 def test_ctrl_c_finishes_the_generation_and_exits_cleanly(tmp_path: Path) -> None:
     config = _config(tmp_path, n_p=16, generations=50, out="int")
-    cmd = [sys.executable, "-m", "dtcc.cli", "evolve", str(config), "--quiet"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     checkpoint = tmp_path / "int" / "checkpoint.json"
-    deadline = time.monotonic() + 120
-    while not checkpoint.exists() and time.monotonic() < deadline:
-        time.sleep(0.01)
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=120)
-    assert proc.returncode == 130, err
+    status, err = interrupt_after_first_checkpoint(config, checkpoint)
+    assert status == 130, err
     assert "--resume" in err and "Traceback" not in err
     data = json.loads(checkpoint.read_text())
     assert 1 <= len(data["log"]) < 51

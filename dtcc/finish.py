@@ -27,6 +27,7 @@ from dtcc.ir.walk import depth, leaves, splits
 from dtcc.metrics import complexity
 from dtcc.plots import actions_plot, fitness_plot
 from dtcc.policy import LeafStats, Policy
+from dtcc.resources import grammars_dir
 from dtcc.rl import TestResult, greedy, resolve_leaves
 from dtcc.scoring import test_policy
 from dtcc.simplify import Simplified, simplify
@@ -80,8 +81,21 @@ def _metrics(best: Best, tree: Any, test: TestResult | None) -> dict[str, Any]:
     return data
 
 
+def grammar_label(path: str | None) -> str:
+    """How provenance names a grammar: a shipped one by its file name, others by path.
+
+    Shipped grammars live wherever dtcc is installed, so their absolute path says nothing
+    to a reviewer on another machine; the sha256 beside it pins the exact text.
+    """
+    if path is None:
+        return "<string>"
+    file = Path(path).resolve()
+    shipped = Path(str(grammars_dir())).resolve()
+    return file.name if file.parent == shipped else str(path)
+
+
 def _provenance(config: RunConfig, grammar: Grammar, best: Best, command: str) -> dict[str, Any]:
-    return {"dtcc_version": __version__, "grammar": str(grammar.path),
+    return {"dtcc_version": __version__, "grammar": grammar_label(grammar.path),
             "grammar_sha256": grammar.sha256, "phenotype": best.phenotype,
             "genotype": best.genotype, "seed": config.run.seed, "generation": best.generation,
             "passes": [], "command": command or " ".join(sys.argv)}

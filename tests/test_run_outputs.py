@@ -40,6 +40,7 @@ def test_evolve_writes_simplified_policy_and_code(tmp_path: Path) -> None:
     assert simplified["metrics"]["splits"] <= best["metrics"]["splits"]
     assert simplified["metrics"]["complexity_M"] <= best["metrics"]["complexity_M"]
     assert "visits(3 episodes, seed 1)" in simplified["provenance"]["passes"]
+    assert best["provenance"]["grammar"] == "cartpole_orthogonal.bnf"  # shipped: by name
     ast.parse((run / "policy.py").read_text())
     assert "# Rule sheet: CartPole-v1" in (run / "policy.md").read_text()
     build = subprocess.run(["gcc", "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic",

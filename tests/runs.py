@@ -8,6 +8,7 @@ import signal
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -50,3 +51,41 @@ def interrupt_after_first_checkpoint(config: Path, checkpoint: Path) -> tuple[in
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=120)
     return proc.returncode, err
+
+
+ConfigMaker = Callable[..., Path]
+
+
+def resume_extends_exactly(make_config: ConfigMaker, tmp_path: Path) -> bool:
+    """Run 4 generations whole, and 2 then resumed to 4; whether the states are equal."""
+    from dtcc.config import load
+    from dtcc.evolve import evolve
+    from dtcc.workspace import RunDir
+
+    whole = load(make_config(tmp_path, generations=4, out="whole"))
+    evolve(whole, RunDir(whole.run.out))
+    short = load(make_config(tmp_path, generations=2, out="part"))
+    evolve(short, RunDir(short.run.out))
+    longer = load(make_config(tmp_path, generations=4, out="part"))
+    outcome = evolve(longer, RunDir(longer.run.out), resume=True)
+    assert outcome.finished
+    return final_state(tmp_path / "whole") == final_state(tmp_path / "part")
+
+
+def killed_and_resumed(make_config: ConfigMaker, tmp_path: Path
+                       ) -> tuple[dict[str, Any], dict[str, Any]]:
+    """An uninterrupted run and one SIGKILLed mid-way then resumed: their best policies.
+
+    Also asserts that the two runs end in the same search state.
+    """
+    from dtcc.cli import main
+
+    reference = make_config(tmp_path, n_p=16, generations=16, out="ref")
+    assert main(["evolve", str(reference), "--quiet"]) == 0
+    killed = make_config(tmp_path, n_p=16, generations=16, out="killed")
+    generations_done = kill_after_first_checkpoint(killed, tmp_path / "killed" / "checkpoint.json")
+    assert generations_done < 17
+    assert main(["evolve", str(killed), "--resume", "--quiet"]) == 0
+    assert final_state(tmp_path / "ref") == final_state(tmp_path / "killed")
+    return (json.loads((tmp_path / "ref" / "best.policy.json").read_text()),
+            json.loads((tmp_path / "killed" / "best.policy.json").read_text()))

@@ -17,7 +17,12 @@ from dtcc.rl import episode_seeds
 from dtcc.scoring import TEST_SPAWN_KEY, test_policy
 from dtcc.tasks import get_task
 from dtcc.workspace import RunDir
-from tests.runs import final_state, interrupt_after_first_checkpoint, kill_after_first_checkpoint
+from tests.runs import (
+    final_state,
+    interrupt_after_first_checkpoint,
+    killed_and_resumed,
+    resume_extends_exactly,
+)
 
 TINY = """
 [task]
@@ -124,28 +129,12 @@ def _emitted_python_scores_like_the_test(run: Path) -> None:
 
 @pytest.mark.e2e
 def test_resume_extends_a_finished_run_exactly(tmp_path: Path) -> None:
-    whole = load(_config(tmp_path, generations=4, out="whole"))
-    evolve(whole, RunDir(whole.run.out))
-    short = load(_config(tmp_path, generations=2, out="part"))
-    evolve(short, RunDir(short.run.out))
-    longer = load(_config(tmp_path, generations=4, out="part"))
-    outcome = evolve(longer, RunDir(longer.run.out), resume=True)
-    assert outcome.finished
-    assert final_state(tmp_path / "whole") == final_state(tmp_path / "part")
+    assert resume_extends_exactly(_config, tmp_path)
 
 
 @pytest.mark.e2e
 def test_sigkill_then_resume_ends_identical(tmp_path: Path) -> None:
-    reference = _config(tmp_path, n_p=16, generations=16, out="ref")
-    assert main(["evolve", str(reference), "--quiet"]) == 0
-    killed = _config(tmp_path, n_p=16, generations=16, out="killed")
-    checkpoint = tmp_path / "killed" / "checkpoint.json"
-    generations_done = kill_after_first_checkpoint(killed, checkpoint)
-    assert generations_done < 17
-    assert main(["evolve", str(killed), "--resume", "--quiet"]) == 0
-    assert final_state(tmp_path / "ref") == final_state(tmp_path / "killed")
-    ref = json.loads((tmp_path / "ref" / "best.policy.json").read_text())
-    res = json.loads((tmp_path / "killed" / "best.policy.json").read_text())
+    ref, res = killed_and_resumed(_config, tmp_path)
     assert ref["metrics"] == res["metrics"] and ref["task"] == res["task"]
 
 

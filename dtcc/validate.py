@@ -1,0 +1,82 @@
+"""Value checks shared by every configuration and parameter dataclass.
+
+One place decides what "an integer >= 1" or "a probability" means and how the error reads,
+so a config key, a CLI option and a parameter object reject the same value with the same
+line. Each check raises the given error type (``ConfigError`` by default) naming ``where``.
+It sits at the bottom of the package: it imports nothing of dtcc but the error types.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Collection
+
+from dtcc.errors import ConfigError, DtccError
+
+__all__ = ["check_choice", "check_int", "check_number", "check_probability"]
+
+_MAX_INT = 2**62
+"""No setting needs a larger integer; anything bigger is a typo or an attack on memory."""
+
+
+def check_int(where: str, value: object, low: int | None = None, high: int | None = None,
+              error: type[DtccError] = ConfigError) -> int:
+    """``value`` as an int in ``[low, high]`` (booleans are not integers)."""
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise error(where, f"must be an integer, got {value!r}")
+    top = _MAX_INT if high is None else high
+    if (low is not None and value < low) or value > top:
+        if low is not None and high is not None:
+            bound = f"in [{low}, {high}]"
+        elif low is not None:
+            bound = f">= {low}"
+        else:
+            bound = f"<= {top}"
+        raise error(where, f"must be {bound}, got {_short(value)}")
+    return value
+
+
+def check_number(where: str, value: object, low: float | None = None,
+                 high: float | None = None, error: type[DtccError] = ConfigError) -> float:
+    """``value`` as a finite float in ``[low, high]`` (NaN and infinities are refused)."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise error(where, f"must be a number, got {value!r}")
+    try:
+        number = float(value)
+    except OverflowError:
+        raise error(where, f"must be a finite number, got {_short(value)}") from None
+    if not math.isfinite(number):
+        raise error(where, f"must be a finite number, got {value!r}")
+    if (low is not None and number < low) or (high is not None and number > high):
+        if low is not None and high is not None:
+            bound = f"in [{low}, {high}]"
+        else:
+            bound = f">= {low}" if low is not None else f"<= {high}"
+        raise error(where, f"must be {bound}, got {value!r}")
+    return number
+
+
+def check_probability(where: str, value: object,
+                      error: type[DtccError] = ConfigError) -> float:
+    """``value`` as a probability in ``[0, 1]``."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise error(where, f"must be a number, got {value!r}")
+    if not 0.0 <= float(value) <= 1.0:  # also refuses NaN
+        raise error(where, f"must be a probability in [0, 1], got {value!r}")
+    return float(value)
+
+
+def check_choice(where: str, value: object, known: Collection[str],
+                 error: type[DtccError] = ConfigError) -> str:
+    """``value`` as one of the ``known`` names (the error lists them)."""
+    if not isinstance(value, str) or value not in known:
+        names = ", ".join(sorted(known))
+        raise error(where, f"must be one of {names}; got {value!r}")
+    return value
+
+
+def _short(value: int | float) -> str:
+    """A number for an error line: huge integers are summarised, not printed whole."""
+    if isinstance(value, int) and value.bit_length() > 64:
+        return f"an integer of about {int(value.bit_length() * 0.30103) + 1} digits"
+    return repr(value)

@@ -6,13 +6,12 @@ import pytest
 from hypothesis import given, settings
 
 from dtcc.errors import IRError
+from dtcc.ir.interpret import interpret
 from dtcc.ir.nodes import Action, BinOp, Call, Compare, Const, Leaf, Learned, Split, Tree, Var
 from dtcc.ir.walk import depth, number_leaves
 from dtcc.rl import closure
 from dtcc.rl.closure import closure_source, compile_tree
 from tests.strategies import observations, trees
-
-interpret = pytest.importorskip("dtcc.ir.interpret").interpret
 
 
 @settings(max_examples=300, deadline=None)

@@ -16,26 +16,19 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from dtcc import policy_schema as schema
 from dtcc.artifacts import write_json
 from dtcc.errors import DtccError, PolicyError
 from dtcc.ir.jsonio import from_json, to_json
-from dtcc.ir.nodes import Action, Leaf
-from dtcc.ir.program import FEATURE_KINDS, OUTPUT_KINDS, Features, InputSpec, Outputs, Program
+from dtcc.ir.nodes import Action, Leaf, Slot
+from dtcc.ir.program import Features, InputSpec, Outputs, Program
+from dtcc.ir.text import output_text
 from dtcc.ir.typecheck import typecheck
 from dtcc.ir.walk import depth, leaves, splits
 
 __all__ = ["FORMAT", "LeafStats", "Policy", "load", "loads"]
 
-FORMAT = "dtcc.policy/1"
-
-_METRIC_KEYS = (
-    "train_mean", "test_mean", "test_std", "test_episodes", "solved", "solved_share",
-    "complexity_M", "depth", "splits", "leaves",
-)
-_PROVENANCE_KEYS = (
-    "dtcc_version", "grammar", "grammar_sha256", "phenotype", "genotype", "seed",
-    "generation", "passes", "command",
-)
+FORMAT = schema.FORMAT
 
 
 @dataclass(frozen=True)
@@ -58,8 +51,17 @@ class Policy:
     provenance: dict[str, Any] = field(default_factory=dict)
 
     def save(self, path: str | os.PathLike[str]) -> Path:
-        """Write the policy atomically as ``dtcc.policy/1`` JSON."""
-        return write_json(path, self.to_json())
+        """Write the policy atomically as ``dtcc.policy/1`` JSON.
+
+        The document is validated exactly as ``load`` will read it, first: a file that
+        ``load`` would refuse (a NaN score, an action out of range) is never written.
+
+        Raises:
+            PolicyError: the policy is not a valid document (the field is named).
+        """
+        doc = self.to_json()
+        loads(json.dumps(doc), f"{os.fspath(path)} (not written)")
+        return write_json(path, doc)
 
     def to_json(self) -> dict[str, Any]:
         """The policy as plain JSON data."""
@@ -117,154 +119,138 @@ def _leaf_to_json(stats: LeafStats) -> dict[str, Any]:
 
 
 # --- loading --------------------------------------------------------------------------------
+# Types, ranges and finiteness of every field are ``dtcc.policy_schema``'s, checked before
+# anything below runs; this half only builds objects and checks fields against each other.
 
 
-class _Reader:
-    """Typed access to a JSON object that reports the dotted path of whatever is wrong."""
-
-    def __init__(self, source: str) -> None:
-        self.source = source
-
-    def fail(self, where: str, what: str) -> PolicyError:
-        return PolicyError(f"{self.source}: {where}", what)
-
-    def obj(self, value: Any, where: str, keys: tuple[str, ...] = (),
-            required: tuple[str, ...] = ()) -> dict[str, Any]:
-        if not isinstance(value, dict):
-            raise self.fail(where, f"expected an object, got {type(value).__name__}")
-        unknown = sorted(set(value) - set(keys)) if keys else []
-        if unknown:
-            raise self.fail(where, f"unknown key {unknown[0]!r}")
-        for key in required:
-            if key not in value:
-                raise self.fail(where, f"missing key {key!r}")
-        return value
-
-    def string(self, value: Any, where: str) -> str:
-        if not isinstance(value, str):
-            raise self.fail(where, f"expected a string, got {type(value).__name__}")
-        return value
-
-    def number(self, value: Any, where: str, default: float) -> float:
-        if value is None:
-            return default
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            raise self.fail(where, f"expected a number or null, got {type(value).__name__}")
-        return float(value)
-
-    def strings(self, value: Any, where: str) -> tuple[str, ...]:
-        if not isinstance(value, list):
-            raise self.fail(where, "expected a list of strings")
-        return tuple(self.string(v, f"{where}[{i}]") for i, v in enumerate(value))
+def _fail(source: str, where: str, what: str) -> PolicyError:
+    return PolicyError(f"{source}: {where}", what)
 
 
-def _read_inputs(r: _Reader, value: Any) -> tuple[InputSpec, ...]:
-    if not isinstance(value, list) or not value:
-        raise r.fail("task.inputs", "expected a non-empty list")
-    specs = []
-    for i, item in enumerate(value):
-        where = f"task.inputs[{i}]"
-        d = r.obj(item, where, ("name", "label", "unit", "low", "high"), ("name",))
-        name = r.string(d["name"], f"{where}.name")
-        if not name.isidentifier():
-            raise r.fail(f"{where}.name", f"{name!r} is not an identifier")
-        specs.append(InputSpec(
-            name=name, label=r.string(d.get("label", ""), f"{where}.label"),
-            unit=r.string(d.get("unit", ""), f"{where}.unit"),
-            low=r.number(d.get("low"), f"{where}.low", -math.inf),
-            high=r.number(d.get("high"), f"{where}.high", math.inf)))
+def _float(value: float | None, default: float) -> float:
+    return default if value is None else float(value)
+
+
+def _read_inputs(source: str, items: list[dict[str, Any]]) -> tuple[InputSpec, ...]:
+    specs: list[InputSpec] = []
+    seen: dict[str, int] = {}
+    for i, d in enumerate(items):
+        where, name = f"task.inputs[{i}]", d["name"]
+        if name in seen:  # the emitted code would assign it twice and read the later value
+            raise _fail(source, f"{where}.name", f"{name!r} is already the name of input "
+                                                 f"{seen[name]}; input names must be unique")
+        seen[name] = i
+        low, high = _float(d.get("low"), -math.inf), _float(d.get("high"), math.inf)
+        if low > high:
+            raise _fail(source, where, f"low {low!r} > high {high!r}")
+        specs.append(InputSpec(name=name, label=d.get("label", ""), unit=d.get("unit", ""),
+                               low=low, high=high))
     return tuple(specs)
 
 
-def _read_outputs(r: _Reader, value: Any) -> Outputs:
-    d = r.obj(value, "task.outputs", ("kind", "names", "table", "units"), ("kind",))
-    kind = d["kind"]
-    if kind not in OUTPUT_KINDS:
-        raise r.fail("task.outputs.kind", f"unknown output kind {kind!r}")
-    table = d.get("table", [])
-    if not isinstance(table, list) or not all(
-        isinstance(row, list) and all(isinstance(v, int | float) and not isinstance(v, bool)
-                                      for v in row) for row in table):
-        raise r.fail("task.outputs.table", "expected a list of lists of numbers")
-    return Outputs(kind=kind, names=r.strings(d.get("names", []), "task.outputs.names"),
-                   table=tuple(tuple(float(v) for v in row) for row in table),
-                   units=r.strings(d.get("units", []), "task.outputs.units"))
+def _read_outputs(source: str, d: dict[str, Any]) -> Outputs:
+    table = tuple(tuple(float(v) for v in row) for row in d.get("table", []))
+    names = tuple(d.get("names", []))
+    widths = {len(row) for row in table}
+    if len(widths) > 1:
+        raise _fail(source, "task.outputs.table", "rows differ in length")
+    if d["kind"] == "continuous" and names and widths and widths != {len(names)}:
+        raise _fail(source, "task.outputs.table", f"rows have {widths.pop()} components but "
+                                                  f"task.outputs.names names {len(names)}")
+    return Outputs(kind=d["kind"], names=names, table=table, units=tuple(d.get("units", [])))
 
 
-def _read_program(r: _Reader, doc: dict[str, Any]) -> Program:
-    task = r.obj(doc["task"], "task", ("kind", "id", "inputs", "features", "outputs"),
-                 ("inputs", "outputs"))
-    features = r.string(task.get("features", "identity"), "task.features")
-    if features not in FEATURE_KINDS:
-        raise r.fail("task.features", f"unknown feature stage {features!r}")
+def _read_program(source: str, doc: dict[str, Any]) -> Program:
+    task = doc["task"]
     try:
         tree = from_json(doc["tree"])
     except DtccError as exc:  # its where is the JSON path inside the tree
-        raise r.fail(exc.where, exc.what) from exc
-    program = Program(inputs=_read_inputs(r, task["inputs"]), tree=tree,
-                      outputs=_read_outputs(r, task["outputs"]), features=Features(features),
-                      task_id=r.string(task.get("id", ""), "task.id"),
-                      task_kind=r.string(task.get("kind", "gymnasium"), "task.kind"))
+        raise _fail(source, exc.where, exc.what) from exc
+    program = Program(inputs=_read_inputs(source, task["inputs"]), tree=tree,
+                      outputs=_read_outputs(source, task["outputs"]),
+                      features=Features(task.get("features", "identity")),
+                      task_id=task.get("id", ""), task_kind=task.get("kind", "gymnasium"))
     try:
         typecheck(tree, program.signature)
     except DtccError as exc:
-        raise r.fail(exc.where, exc.what) from exc
+        raise _fail(source, exc.where, exc.what) from exc
+    _check_known_task(source, program)
     return program
 
 
-def _read_leaves(r: _Reader, value: Any, program: Program) -> dict[int, LeafStats]:
-    table = r.obj(value, "leaves")
+def _check_known_task(source: str, program: Program) -> None:
+    """A policy naming a built-in gymnasium task must read that task's observation."""
+    if program.task_kind != "gymnasium":
+        return
+    from dtcc.tasks.spec import BUILTIN_TASKS  # imports gymnasium: only when it matters
+
+    spec = BUILTIN_TASKS.get(program.task_id)
+    if spec is None:
+        return
+    if len(program.inputs) != spec.n_inputs:
+        raise _fail(source, "task.inputs", f"declares {len(program.inputs)} inputs but "
+                                           f"{spec.id} observes {spec.n_inputs}")
+    names = program.outputs.names
+    if program.outputs.kind == spec.output_kind == "discrete" and len(names) != spec.n_actions:
+        raise _fail(source, "task.outputs.names", f"names {len(names)} actions but {spec.id} "
+                                                  f"has {spec.n_actions}")
+
+
+def _read_leaves(source: str, table: dict[str, Any], program: Program) -> dict[int, LeafStats]:
     tree_leaves = {leaf.id: leaf for leaf in leaves(program.tree)}
+    if len(tree_leaves) != len(leaves(program.tree)):
+        raise _fail(source, "tree", "two leaves have the same id")
+    if not table:  # no leaf data at all, as ``Policy(program).save()`` writes
+        return {}
     if set(table) != {str(k) for k in tree_leaves}:
-        raise r.fail("leaves", f"leaf ids {sorted(table)} do not match the tree's "
-                               f"{sorted(tree_leaves)}")
+        raise _fail(source, "leaves", f"leaf ids {sorted(table, key=int)} do not match the "
+                                      f"tree's {sorted(tree_leaves)}")
     found: dict[int, LeafStats] = {}
-    for key, item in table.items():
-        where = f"leaves.{key}"
-        d = r.obj(item, where, ("action", "q", "visits", "coverage"))
-        stats = LeafStats(
-            action=d.get("action"),
-            q=tuple(r.number(v, f"{where}.q", math.nan) for v in d.get("q", [])),
-            visits=tuple(int(r.number(v, f"{where}.visits", 0)) for v in d.get("visits", [])),
-            coverage=None if d.get("coverage") is None
-            else r.number(d["coverage"], f"{where}.coverage", 0.0))
-        _check_leaf(r, where, stats, tree_leaves[int(key)])
+    for key, d in table.items():
+        coverage = d.get("coverage")
+        stats = LeafStats(action=d.get("action"), q=tuple(float(v) for v in d.get("q", [])),
+                          visits=tuple(d.get("visits", [])),
+                          coverage=None if coverage is None else float(coverage))
+        _check_leaf(source, f"leaves.{key}", stats, tree_leaves[int(key)], program.outputs)
         found[int(key)] = stats
     return found
 
 
-def _check_leaf(r: _Reader, where: str, stats: LeafStats, leaf: Leaf) -> None:
-    if isinstance(leaf.output, Action) and stats.action not in (None, leaf.output.k):
-        raise r.fail(f"{where}.action", f"says {stats.action} but the tree's leaf {leaf.id} "
-                                        f"is action({leaf.output.k})")
+def _check_leaf(source: str, where: str, stats: LeafStats, leaf: Leaf, outputs: Outputs) -> None:
+    fixed = leaf.output.k if isinstance(leaf.output, Action | Slot) else None
+    if fixed is not None and stats.action not in (None, fixed):
+        raise _fail(source, f"{where}.action", f"says {stats.action} but the tree's leaf "
+                                               f"{leaf.id} is {output_text(leaf.output)}")
+    count = outputs.count
+    if stats.action is not None and stats.action >= count:
+        raise _fail(source, f"{where}.action", f"{stats.action} is out of range (the policy "
+                                               f"has {count} {outputs.kind} outputs)")
+    if stats.q and count and len(stats.q) != count:
+        raise _fail(source, f"{where}.q", f"has {len(stats.q)} values for {count} outputs")
     if stats.visits and len(stats.visits) != len(stats.q):
-        raise r.fail(f"{where}.visits", "must have one count per Q-value")
+        raise _fail(source, f"{where}.visits", "must have one count per Q-value")
 
 
-def _check_metrics(r: _Reader, metrics: dict[str, Any], program: Program) -> None:
+def _check_metrics(source: str, metrics: dict[str, Any], program: Program) -> None:
     for key, value in _structure(program).items():
-        if key in metrics and key != "complexity_M" and metrics[key] != value:
-            raise r.fail(f"metrics.{key}", f"says {metrics[key]} but the tree has {value}")
+        if metrics.get(key) is not None and key != "complexity_M" and metrics[key] != value:
+            raise _fail(source, f"metrics.{key}", f"says {metrics[key]} but the tree has {value}")
 
 
 def loads(text: str, source: str = "<policy>") -> Policy:
-    """Parse and validate a policy document; raises ``PolicyError`` with one clear line."""
-    r = _Reader(source)
-    try:
-        doc = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise r.fail(f"{exc.lineno}:{exc.colno}", f"not valid JSON ({exc.msg})") from exc
-    doc = r.obj(doc, "document", ("format", "task", "tree", "leaves", "metrics", "provenance"),
-                ("format", "task", "tree"))
-    if doc["format"] != FORMAT:
-        raise r.fail("format", f"expected {FORMAT!r}, got {doc['format']!r}")
-    program = _read_program(r, doc)
-    metrics = r.obj(doc.get("metrics", {}), "metrics", _METRIC_KEYS)
-    _check_metrics(r, metrics, program)
-    provenance = r.obj(doc.get("provenance", {}), "provenance", _PROVENANCE_KEYS)
-    leaf_table = _read_leaves(r, doc.get("leaves", {}), program) if "leaves" in doc else {}
+    """Parse and validate a policy document; raises only ``PolicyError``, with one clear line.
+
+    ``dtcc.policy_schema`` checks every field's type and range first; then the tree is read,
+    type-checked against the declared inputs and outputs, and the leaf table, metrics and
+    a known task's observation size are checked against it.
+    """
+    doc = schema.check(schema.parse(text, source), source)
+    program = _read_program(source, doc)
+    metrics = doc.get("metrics", {})
+    _check_metrics(source, metrics, program)
+    leaf_table = _read_leaves(source, doc.get("leaves", {}), program)
     return Policy(program=program, leaves=leaf_table, metrics=dict(metrics),
-                  provenance=dict(provenance))
+                  provenance=dict(doc.get("provenance", {})))
 
 
 def load(path: str | os.PathLike[str]) -> Policy:
@@ -272,7 +258,7 @@ def load(path: str | os.PathLike[str]) -> Policy:
     try:
         text = Path(path).read_text(encoding="utf-8")
     except OSError as exc:
-        raise PolicyError(str(path), f"cannot read ({exc.strerror})") from exc
+        raise PolicyError(str(path), f"cannot read ({exc.strerror or exc})") from exc
     except UnicodeDecodeError as exc:
         raise PolicyError(str(path), "not a UTF-8 text file") from exc
     return loads(text, str(path))

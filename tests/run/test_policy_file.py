@@ -39,7 +39,7 @@ def _edited(edit) -> str:  # type: ignore[no-untyped-def]
         (lambda d: d["leaves"]["1"].update(action=0), "leaves.1.action: says 0 but the tree"),
         (lambda d: d["metrics"].update(splits=5), "metrics.splits: says 5 but the tree has 2"),
         (lambda d: d["task"]["inputs"].pop(), "tree.else.if.args[0]: x[3] is out of range"),
-        (lambda d: d["task"]["outputs"].update(kind="weird"), "unknown output kind"),
+        (lambda d: d["task"]["outputs"].update(kind="weird"), "task.outputs.kind: must be one of"),
         (lambda d: d.update(extra=1), "document: unknown key 'extra'"),
         (lambda d: d["tree"].clear(), "tree:"),
         (lambda d: d["task"]["inputs"][0].update(name="not a name"), "is not an identifier"),

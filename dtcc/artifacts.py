@@ -1,33 +1,54 @@
-"""Files that must never be half-written: atomic text/JSON writes in the target directory.
+"""Files that must never be half-written, and writes that never damage what is there.
 
 A crash or Ctrl-C mid-write leaves either the old file or the new one, never a torn one,
 because the bytes go to a temporary name in the same directory and ``os.replace`` swaps it in.
+That rename is only ever done over a regular file (or nothing): a symlink is followed and its
+target replaced, a character device or FIFO (``/dev/null``, ``/dev/stdout``, a pipe) is
+written through, and a directory or other special file is refused with one line. New files
+get the mode the user's umask gives (as ``open`` would), not ``mkstemp``'s 0600, so group
+reviewers can read a rule sheet.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import stat
 import tempfile
 from pathlib import Path
 from typing import Any
 
 from dtcc.errors import DtccError
 
-__all__ = ["ensure_writable_dir", "write_json", "write_text"]
+__all__ = ["ensure_writable_dir", "write_bytes", "write_json", "write_text"]
 
 
 def write_text(path: str | os.PathLike[str], text: str) -> Path:
-    """Write ``text`` to ``path`` atomically (same-directory temp file + ``os.replace``)."""
+    """Write ``text`` (UTF-8) to ``path`` atomically, or through a device or FIFO."""
+    try:
+        data = text.encode("utf-8")
+    except UnicodeEncodeError as exc:  # a lone surrogate, say
+        raise DtccError(str(path), f"text that is not valid Unicode ({exc.reason})") from None
+    return write_bytes(path, data)
+
+
+def write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
+    """Write ``data`` to ``path`` atomically, or through it if it is a device or FIFO."""
     target = Path(path)
+    kind = _existing_kind(target)
+    if kind == "stream":
+        return _write_through(target, data)
+    if kind == "link":
+        target = target.resolve()
     directory = target.parent if str(target.parent) else Path(".")
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
     except OSError as exc:
         raise DtccError(str(directory), f"cannot write here ({exc.strerror})") from exc
     try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as handle:
-            handle.write(text)
+        os.fchmod(fd, _new_file_mode(target))
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(data)
             handle.flush()
             os.fsync(handle.fileno())
         os.replace(tmp, target)
@@ -35,6 +56,50 @@ def write_text(path: str | os.PathLike[str], text: str) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return target
+
+
+def _existing_kind(target: Path) -> str:
+    """What is at ``target`` now: none, file, link (to a file or nothing) or stream."""
+    try:
+        own = target.lstat()
+    except FileNotFoundError:
+        return "none"
+    except OSError as exc:
+        raise DtccError(str(target), f"cannot write here ({exc.strerror})") from None
+    try:
+        mode = target.stat().st_mode
+    except FileNotFoundError:  # a dangling link: create its target
+        return "link"
+    except OSError as exc:
+        raise DtccError(str(target), f"cannot write here ({exc.strerror})") from None
+    if stat.S_ISDIR(mode):
+        raise DtccError(str(target), "is a directory; give a file name")
+    if stat.S_ISCHR(mode) or stat.S_ISFIFO(mode):
+        return "stream"
+    if not stat.S_ISREG(mode):
+        raise DtccError(str(target), "is not a regular file, a device or a FIFO; refusing "
+                        "to write to it")
+    return "link" if stat.S_ISLNK(own.st_mode) else "file"
+
+
+def _write_through(target: Path, data: bytes) -> Path:
+    """Write into an existing device or FIFO (no rename: it must stay what it is)."""
+    try:
+        with open(target, "wb") as handle:
+            handle.write(data)
+    except OSError as exc:
+        raise DtccError(str(target), f"cannot write here ({exc.strerror})") from None
+    return target
+
+
+def _new_file_mode(target: Path) -> int:
+    """An existing file keeps its mode; a new one gets 0666 minus the umask."""
+    try:
+        return stat.S_IMODE(target.stat().st_mode)
+    except OSError:
+        mask = os.umask(0)
+        os.umask(mask)
+        return 0o666 & ~mask
 
 
 def write_json(path: str | os.PathLike[str], obj: Any, indent: int | None = 2) -> Path:

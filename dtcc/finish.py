@@ -19,7 +19,7 @@ from dtcc import __version__
 from dtcc.artifacts import write_text
 from dtcc.config import RunConfig
 from dtcc.emit import render
-from dtcc.evolve import Best, LogRow
+from dtcc.episodic import Best
 from dtcc.grammar import Grammar
 from dtcc.ir import parse
 from dtcc.ir.program import Features, Outputs, Program
@@ -29,10 +29,10 @@ from dtcc.plots import actions_plot, fitness_plot
 from dtcc.policy import LeafStats, Policy
 from dtcc.resources import grammars_dir
 from dtcc.rl import TestResult, greedy, resolve_leaves
+from dtcc.run import LogRows, RunDir
 from dtcc.scoring import test_policy
 from dtcc.simplify import Simplified, simplify
 from dtcc.tasks import TaskSpec, program_inputs
-from dtcc.workspace import RunDir
 
 __all__ = ["FinishedRun", "best_policy", "finish"]
 
@@ -104,7 +104,8 @@ def _provenance(config: RunConfig, grammar: Grammar, best: Best, command: str) -
 def _actions_figure(run_dir: RunDir, task: TaskSpec, title: str) -> None:
     """``actions.png`` from the UMDA history in the run's checkpoint (if it has one)."""
     try:
-        history = json.loads(run_dir.checkpoint.read_text(encoding="utf-8"))["umda"]["history"]
+        checkpoint = json.loads(run_dir.checkpoint.read_text(encoding="utf-8"))
+        history = checkpoint["state"]["umda"]["history"]
     except (OSError, KeyError, TypeError, json.JSONDecodeError):
         return
     if history:
@@ -115,7 +116,7 @@ def _actions_figure(run_dir: RunDir, task: TaskSpec, title: str) -> None:
 
 
 def finish(config: RunConfig, run_dir: RunDir, task: TaskSpec, grammar: Grammar, best: Best,
-           rows: list[LogRow], command: str = "") -> FinishedRun:
+           rows: LogRows, command: str = "") -> FinishedRun:
     """Test the best tree; write its policy, the figure, the simplified policy and its code.
 
     ``best.policy.json`` keeps the tree as evolved (with every leaf's Q-values);
@@ -127,8 +128,8 @@ def finish(config: RunConfig, run_dir: RunDir, task: TaskSpec, grammar: Grammar,
     policy = best_policy(config, task, grammar, best, test, command)
     policy.save(run_dir.policy)
     title = f"{task.id} — {Path(str(grammar.path)).name}"
-    fitness_plot(run_dir.plot, [r.generation for r in rows], [r.best for r in rows],
-                 [r.mean for r in rows], title, threshold=task.solve_threshold)
+    fitness_plot(run_dir.plot, [r["generation"] for r in rows], [r["best"] for r in rows],
+                 [r["mean"] for r in rows], title, threshold=task.solve_threshold)
     if task.output_kind == "continuous":
         _actions_figure(run_dir, task, title)
     simplified = simplify(policy, task, config.test.episodes, config.run.seed)

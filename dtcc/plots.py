@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import io
 import os
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
+
+from dtcc.artifacts import write_bytes
 
 __all__ = ["actions_plot", "fitness_plot", "save_figure"]
 
@@ -40,19 +42,15 @@ def fitness_plot(
 
 
 def save_figure(fig: Any, path: str | os.PathLike[str]) -> Path:
-    """Write the figure atomically (temporary file in the same directory, then rename)."""
+    """Write the figure as PNG by the rules of every artefact (``write_bytes``)."""
     from matplotlib import pyplot as plt
 
-    target = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".png", dir=target.parent)
-    os.close(fd)
+    buffer = io.BytesIO()
     try:
-        fig.savefig(tmp, format="png")
-        os.replace(tmp, target)
+        fig.savefig(buffer, format="png")
     finally:
         plt.close(fig)
-        Path(tmp).unlink(missing_ok=True)
-    return target
+    return write_bytes(path, buffer.getvalue())
 
 
 def actions_plot(

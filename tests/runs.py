@@ -16,8 +16,8 @@ from typing import Any
 def final_state(run: Path) -> dict[str, Any]:
     """A checkpoint's search state without wall-clock times (which differ between runs)."""
     data = json.loads((run / "checkpoint.json").read_text())
-    state = {key: data[key] for key in ("ge", "umda", "best") if key in data}
-    state["log"] = [row[:-1] for row in data["log"]]
+    state = dict(data["state"])
+    state["log"] = [{k: v for k, v in row.items() if k != "seconds"} for row in data["log"]]
     return state
 
 
@@ -60,7 +60,7 @@ def resume_extends_exactly(make_config: ConfigMaker, tmp_path: Path) -> bool:
     """Run 4 generations whole, and 2 then resumed to 4; whether the states are equal."""
     from dtcc.config import load
     from dtcc.evolve import evolve
-    from dtcc.workspace import RunDir
+    from dtcc.run import RunDir
 
     whole = load(make_config(tmp_path, generations=4, out="whole"))
     evolve(whole, RunDir(whole.run.out))

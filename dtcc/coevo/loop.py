@@ -16,7 +16,8 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from concurrent.futures import Executor
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -25,27 +26,26 @@ from dtcc.coevo.pairing import Pair, make_pairs, pair_fitness
 from dtcc.coevo.params import CoevoParams
 from dtcc.coevo.umda import UMDA
 from dtcc.config import RunConfig
-from dtcc.errors import DtccError
-from dtcc.evolve import (
+from dtcc.episodic import (
     Best,
     Evaluation,
     FitnessWorker,
     Job,
-    LogRow,
     Mapper,
-    Reporter,
-    RunOutcome,
-    StopFlag,
     log_row,
+    open_run,
+    read_best,
+    summary,
 )
 from dtcc.ge import GrammaticalEvolution
-from dtcc.parallel import make_executor, map_jobs
 from dtcc.rl import INVALID_FITNESS, ActionTable
+from dtcc.run import Reporter, RunDir, RunOutcome, Saved, drive, make_executor, map_jobs
 from dtcc.tasks import TaskSpec
-from dtcc.workspace import Checkpoint, RunDir, grammar_for, task_for
+from dtcc.workspace import grammar_for, task_for
 
-__all__ = ["coevolve", "with_coevo"]
+__all__ = ["KIND", "coevolve", "with_coevo"]
 
+KIND = "coevolution"
 _GE, _PAIR, _UMDA, _PAIRING = 0, 1, 3, 4
 
 
@@ -61,24 +61,8 @@ def _expected_pairs(n_trees: int, n_sets: int, n_pairs: int) -> int:
     return int(round(n_pairs + missing_trees + missing_sets))
 
 
-@dataclass
-class _State:
-    """What one generation reads and updates."""
-
-    ge: GrammaticalEvolution
-    umda: UMDA
-    best: Best | None
-
-
 def _rng(seed: int, *key: int) -> np.random.Generator:
     return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=key))
-
-
-def _ask(state: _State, seed: int) -> tuple[list[Any], list[ActionTable]]:
-    index = state.ge.next_rng_index
-    trees = state.ge.pending() if state.ge.awaiting_fitness else state.ge.ask(
-        _rng(seed, _GE, index))
-    return trees, state.umda.ask(_rng(seed, _UMDA, index))
 
 
 def _update_best(best: Best | None, pairs: list[Pair], results: list[Evaluation],
@@ -93,70 +77,79 @@ def _update_best(best: Best | None, pairs: list[Pair], results: list[Evaluation]
     return best
 
 
-def _generation(state: _State, mapper: Mapper, executor: Any, config: RunConfig,
-                reporter: Reporter) -> tuple[list[Evaluation], list[float]]:
-    """Algorithm 4 once: ask both, pair, evaluate, average, tell both.
+@dataclass
+class CoevoGenerations:
+    """GE trees × UMDA_c action sets, paired (Algorithm 4): one :meth:`step`, one generation."""
 
-    Returns:
-        The pair evaluations (in pair order) and the trees' fitness.
-    """
-    seed, index = config.run.seed, state.ge.next_rng_index
-    params = config.coevo or CoevoParams()
-    genotypes, sets = _ask(state, seed)
-    mapped = [mapper(g) for g in genotypes]
-    pairs = make_pairs(len(genotypes), len(sets), params.n_pairs, _rng(seed, _PAIRING, index))
-    jobs = [Job(mapped[t], np.random.SeedSequence(seed, spawn_key=(_PAIR, index, p)), sets[s])
-            for p, (t, s) in enumerate(pairs)]
-    results: list[Evaluation] = map_jobs(executor, jobs, on_result=reporter.evaluated)
-    tree_fitness, set_fitness = pair_fitness(
-        pairs, [r.fitness for r in results], len(genotypes), len(sets), INVALID_FITNESS,
-        [m is not None for m in mapped])
-    state.ge.tell(tree_fitness)
-    state.umda.tell(set_fitness)
-    state.best = _update_best(state.best, pairs, results, mapped, genotypes, sets, index)
-    return results, tree_fitness
+    config: RunConfig
+    params: CoevoParams
+    mapper: Mapper
+    ge: GrammaticalEvolution
+    umda: UMDA
+    best: Best | None = None
+    per_generation: int = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.per_generation = _expected_pairs(self.config.ge.n_p, self.params.population,
+                                              self.params.n_pairs)
+
+    def done(self) -> int:
+        """Generations told to GE (and to UMDA) so far."""
+        return self.ge.next_rng_index
+
+    def step(self, executor: Executor, on_result: Callable[[int], None]) -> dict[str, Any]:
+        """Ask both, pair, evaluate, average, tell both."""
+        seed, index = self.config.run.seed, self.ge.next_rng_index
+        genotypes = self.ge.pending() if self.ge.awaiting_fitness else self.ge.ask(
+            _rng(seed, _GE, index))
+        sets = self.umda.ask(_rng(seed, _UMDA, index))
+        mapped = [self.mapper(g) for g in genotypes]
+        pairs = make_pairs(len(genotypes), len(sets), self.params.n_pairs,
+                           _rng(seed, _PAIRING, index))
+        jobs = [Job(mapped[t], np.random.SeedSequence(seed, spawn_key=(_PAIR, index, p)),
+                    sets[s]) for p, (t, s) in enumerate(pairs)]
+        results: list[Evaluation] = map_jobs(executor, jobs, on_result=on_result)
+        tree_fitness, set_fitness = pair_fitness(
+            pairs, [r.fitness for r in results], len(genotypes), len(sets), INVALID_FITNESS,
+            [m is not None for m in mapped])
+        self.ge.tell(tree_fitness)
+        self.umda.tell(set_fitness)
+        self.best = _update_best(self.best, pairs, results, mapped, genotypes, sets, index)
+        return log_row(tree_fitness, results)
+
+    def state(self) -> dict[str, Any]:
+        """Both optimisers' states and the best pair."""
+        return {"ge": self.ge.state(), "umda": self.umda.state(),
+                "best": None if self.best is None else self.best.to_json()}
+
+    def summary(self, row: dict[str, Any]) -> str:
+        """Best, mean and valid share of the trees."""
+        return summary(row)
 
 
-def _restore(config: RunConfig, run_dir: RunDir, task: TaskSpec, resume: bool
-             ) -> tuple[_State, list[LogRow]]:
-    params = config.coevo or CoevoParams()
-    saved = run_dir.read_checkpoint(config) if resume else None
+def _restore(config: RunConfig, params: CoevoParams, mapper: Mapper, task: TaskSpec,
+             saved: Saved | None, where: str) -> CoevoGenerations:
     if saved is None:
-        run_dir.start(config)
-        return _State(GrammaticalEvolution(config.ge), UMDA(params, task.action_bounds),
-                      None), []
-    if saved.umda is None:
-        raise DtccError(str(run_dir.checkpoint), "holds no action-set (UMDA) state; it was "
-                        "not written by a co-evolution run")
-    return _State(GrammaticalEvolution.from_state(config.ge, saved.ge),
-                  UMDA.from_state(params, task.action_bounds, saved.umda), saved.best
-                  ), list(saved.rows)
+        return CoevoGenerations(config, params, mapper, GrammaticalEvolution(config.ge),
+                                UMDA(params, task.action_bounds))
+    return CoevoGenerations(config, params, mapper,
+                            GrammaticalEvolution.from_state(config.ge, saved.part("ge")),
+                            UMDA.from_state(params, task.action_bounds, saved.part("umda")),
+                            read_best(saved.state, where))
 
 
-def coevolve(config: RunConfig, run_dir: RunDir, *, resume: bool = False,
+def coevolve(config: RunConfig, run_dir: RunDir, *, resume: bool = False, force: bool = False,
              reporter: Reporter | None = None,
-             clock: Callable[[], float] = time.monotonic) -> RunOutcome:
+             clock: Callable[[], float] = time.monotonic) -> RunOutcome[Best]:
     """Run (or resume) a co-evolution of trees and action sets into ``run_dir``."""
-    reporter = reporter or Reporter()
     config = with_coevo(config)
     params = config.coevo or CoevoParams()
     task = task_for(config)
     mapper = Mapper(grammar_for(config, task), config.grammar.max_wraps)
-    state, rows = _restore(config, run_dir, task, resume)
-    elapsed0, started = (rows[-1].seconds if rows else 0.0), clock()
-    total = config.run.generations + 1
-    reporter.start(total, state.ge.next_rng_index if rows else 0,
-                   _expected_pairs(config.ge.n_p, params.population, params.n_pairs))
-    try:
-        with StopFlag() as stop, make_executor(config.run.workers, FitnessWorker,
-                                               (config,)) as executor:
-            while state.ge.next_rng_index < total and not stop.requested:
-                generation = state.ge.next_rng_index
-                results, fitness = _generation(state, mapper, executor, config, reporter)
-                rows.append(log_row(generation, fitness, results, elapsed0 + clock() - started))
-                run_dir.write_checkpoint(Checkpoint(state.ge.state(), state.best, tuple(rows),
-                                                    state.umda.state()), rows[-1])
-                reporter.generation(rows[-1], state.best)
-    finally:
-        reporter.stop()
-    return RunOutcome(run_dir, state.best, state.ge.next_rng_index >= total, rows)
+    saved = open_run(config, run_dir, KIND, resume=resume, force=force)
+    steps = _restore(config, params, mapper, task, saved, str(run_dir.checkpoint))
+    rows = list(saved.rows) if saved else []
+    finished = drive(steps, run_dir, rows, config.run.generations + 1,
+                     lambda: make_executor(config.run.workers, FitnessWorker, (config,)),
+                     reporter, clock)
+    return RunOutcome(run_dir, steps.best, finished, rows)

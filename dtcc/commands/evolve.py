@@ -4,71 +4,27 @@ from __future__ import annotations
 
 import shlex
 import sys
-import time
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 import typer
 from rich.console import Console
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 from rich.table import Table
 
 from dtcc.commands.simplify import removals, report
 from dtcc.config import GrammarConfig, RunConfig, TaskConfig
 from dtcc.config import load as load_config
 from dtcc.errors import ConfigError
-from dtcc.evolve import Best, LogRow, Reporter, evolve
+from dtcc.evolve import evolve
 from dtcc.finish import finish
 from dtcc.ir import to_text
+from dtcc.run import RunDir
+from dtcc.run.progress import ConsoleReporter
 from dtcc.tabular.cli import evolve_command, is_tabular_config
-from dtcc.workspace import RunDir, grammar_for, task_for
+from dtcc.workspace import grammar_for, task_for
 
-__all__ = ["RichReporter", "register", "resolve_config"]
-
-
-class RichReporter(Reporter):
-    """A live progress bar: generation, best, mean, valid share, evaluations/s, ETA."""
-
-    def __init__(self, console: Console) -> None:
-        self.console = console
-        self.progress = Progress(
-            TextColumn("[bold]gen {task.fields[gen]}"), BarColumn(),
-            TextColumn("best {task.fields[best]}  mean {task.fields[mean]}  "
-                       "valid {task.fields[valid]}  {task.fields[rate]} eval/s"),
-            TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(),
-            console=console, transient=False)
-        self._task: Any = None
-        self._per_gen = 1
-        self._tick = time.monotonic()
-        self._count = 0
-
-    def start(self, total: int, done: int, population: int) -> None:
-        """Open the bar in units of evaluations, so ETA moves within a generation."""
-        self._per_gen = population
-        self.progress.start()
-        self._task = self.progress.add_task(
-            "evolve", total=total * population, completed=done * population,
-            gen=f"{done}/{total - 1}", best="—", mean="—", valid="—", rate="—")
-
-    def evaluated(self, count: int) -> None:
-        """Advance by finished evaluations."""
-        self._count += count
-        self.progress.advance(self._task, count)
-
-    def generation(self, row: LogRow, best: Best | None) -> None:
-        """Show the generation's figures."""
-        now = time.monotonic()
-        rate = self._count / max(now - self._tick, 1e-9)
-        self._tick, self._count = now, 0
-        total = int(self.progress.tasks[0].total or 0) // self._per_gen
-        self.progress.update(self._task, gen=f"{row.generation}/{total - 1}",
-                             best=f"{row.best:.2f}", mean=f"{row.mean:.2f}",
-                             valid=f"{row.valid_share:.0%}", rate=f"{rate:.1f}")
-
-    def stop(self) -> None:
-        """Close the bar."""
-        self.progress.stop()
+__all__ = ["register", "resolve_config"]
 
 
 def resolve_config(config: Path | None, grammar: str | None, env: str | None,
@@ -122,6 +78,8 @@ def _evolve(
     generations: int | None = typer.Option(None, "--generations", help="n_g."),
     population: int | None = typer.Option(None, "--population", help="n_p."),
     resume: bool = typer.Option(False, "--resume", help="Continue the run in --out."),
+    force: bool = typer.Option(False, "--force", help="Start over in --out even if it holds "
+                               "a run or other files (files of the same names are replaced)."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress display."),
 ) -> None:
     """Evolve a decision-tree policy (GE + Q-learning leaves; continuous: + UMDA_c actions).
@@ -133,7 +91,7 @@ def _evolve(
         if grammar is not None or env is not None or population is not None:
             raise ConfigError("dtcc evolve", "--grammar, --env and --population do not apply "
                               "to tabular configs (set them in the TOML)")
-        evolve_command(config, out, resume=resume, workers=workers, seed=seed,
+        evolve_command(config, out, resume=resume, force=force, workers=workers, seed=seed,
                        generations=generations, command=command,
                        console=Console(quiet=quiet))
         return
@@ -144,9 +102,10 @@ def _evolve(
     run_dir = RunDir(cfg.run.out)
     task = task_for(cfg)
     grammar_obj = grammar_for(cfg, task)
-    outcome = evolve(cfg, run_dir, resume=resume, reporter=RichReporter(console))
+    outcome = evolve(cfg, run_dir, resume=resume, force=force,
+                     reporter=ConsoleReporter(console))
     if not outcome.finished:
-        last = outcome.rows[-1].generation if outcome.rows else "—"
+        last = outcome.rows[-1]["generation"] if outcome.rows else "—"
         Console(stderr=True).print(f"stopped after generation {last} (checkpoint written); "
                                    f"continue with: dtcc evolve ... --out {run_dir.path} --resume")
         raise typer.Exit(130)
@@ -154,6 +113,7 @@ def _evolve(
         raise ConfigError(str(run_dir.path), "no valid individual was found; the genotype "
                           "may be too short for the grammar")
     finished = finish(cfg, run_dir, task, grammar_obj, outcome.best, outcome.rows, command)
+    run_dir.close()
     _summary(Console(quiet=quiet), run_dir, finished)
 
 

@@ -10,7 +10,8 @@ what ``dtcc test POLICY --data FILE`` reports).
 
 from dtcc.tabular.build import score_policy
 from dtcc.tabular.config import TabularConfig, load_tabular_config
-from dtcc.tabular.run import TabularOutcome, evolve_tabular
+from dtcc.tabular.finish import TabularOutcome
+from dtcc.tabular.run import evolve_tabular
 
 __all__ = ["TabularConfig", "TabularOutcome", "evolve_tabular", "load_tabular_config",
            "score_policy"]

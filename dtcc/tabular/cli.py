@@ -13,12 +13,13 @@ from pathlib import Path
 from typing import Any
 
 from rich.console import Console
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
 from dtcc.policy import load
+from dtcc.run.progress import ConsoleReporter
 from dtcc.tabular.build import score_policy
-from dtcc.tabular.run import TabularOutcome, evolve_tabular, resolve_config
+from dtcc.tabular.finish import TabularOutcome
+from dtcc.tabular.run import evolve_tabular, resolve_config
 
 __all__ = ["evolve_command", "is_tabular_config", "test_command"]
 
@@ -34,26 +35,15 @@ def is_tabular_config(path: str | Path) -> bool:
 
 
 def evolve_command(config: str | Path, out: str | Path | None = None, *, resume: bool = False,
-                   workers: int | None = None, seed: int | None = None,
+                   force: bool = False, workers: int | None = None, seed: int | None = None,
                    generations: int | None = None, command: str = "",
                    console: Console | None = None) -> TabularOutcome:
-    """Run ``evolve_tabular`` with a progress bar, then print the best tree's scores."""
+    """Run ``evolve_tabular`` with progress on stderr, then print the best tree's scores."""
     console = console or Console()
     resolved = resolve_config(config, seed, workers, generations)
-    total = resolved.search.generations + 1
-    names = [o.name for o in resolved.objectives]
-    with Progress(TextColumn("[bold]gen {task.fields[gen]}"), BarColumn(),
-                  TextColumn("{task.fields[best]}"), TimeElapsedColumn(),
-                  console=console) as bar:
-        task = bar.add_task("evolve", total=total, gen="0", best="")
-
-        def progress(row: dict[str, float]) -> None:
-            best = "  ".join(f"{n} {row[f'best_{n}']:.4g}" for n in names)
-            bar.update(task, completed=int(row["generation"]) + 1,
-                       gen=f"{int(row['generation'])}/{total - 1}", best=best)
-
-        outcome = evolve_tabular(resolved, out, resume=resume, progress=progress,
-                                 command=command)
+    reporter = ConsoleReporter(Console(stderr=True, quiet=console.quiet))
+    outcome = evolve_tabular(resolved, out, resume=resume, force=force, reporter=reporter,
+                             command=command)
     console.print(_summary(outcome))
     return outcome
 
@@ -71,7 +61,7 @@ def _summary(outcome: TabularOutcome) -> Table:
         table.add_row(f"test {name}", "", f"{value:.4g}" if isinstance(value, float)
                       else str(value))
     table.add_row("complexity M (simplified)", "", f"{outcome.metrics['simplified_M']:.4g}")
-    table.add_row("run directory", "", str(outcome.run_dir))
+    table.caption = f"run directory: {outcome.run_dir}"
     return table
 
 

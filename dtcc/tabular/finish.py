@@ -13,6 +13,7 @@ here to decide every row of the table exactly as the evolved tree does.
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -33,15 +34,25 @@ from dtcc.tabular.config import TabularConfig
 from dtcc.tabular.nsga2 import non_dominated_sort
 from dtcc.tabular.plots import leaf_histograms, pareto_plot
 from dtcc.tabular.problem import Part, Prepared, numeric_predictions
-from dtcc.tabular.run import TabularOutcome
 from dtcc.tabular.scoring import INVALID, Objective, metric_value
 from dtcc.tabular.search import Population
 from dtcc.tabular.vector import leaf_ids, predict
 
-__all__ = ["finish"]
+__all__ = ["TabularOutcome", "finish"]
 
 Ints = NDArray[np.int64]
 PASSES = ["algebra", "deadcode", "merge"]
+
+
+@dataclass
+class TabularOutcome:
+    """What a run produced: its directory, best policy, front and scores."""
+
+    run_dir: Path
+    best: Policy | None
+    front: list[Policy] = field(default_factory=list)
+    metrics: dict[str, Any] = field(default_factory=dict)
+    log: list[dict[str, Any]] = field(default_factory=list)
 
 
 def _front(pop: Population, phenotype: Callable[[Ints], str | None],
@@ -144,7 +155,7 @@ def _plots(config: TabularConfig, pop: Population, front: list[dict[str, Any]],
 
 
 def finish(config: TabularConfig, prepared: Prepared, grammar: Grammar, pop: Population,
-           rows: list[dict[str, float]], run_dir: Path,
+           rows: list[dict[str, Any]], run_dir: Path,
            phenotype: Callable[[Ints], str | None], command: str = "") -> TabularOutcome:
     """Write the front, the best and simplified policies, compiled code, plots, metrics."""
     train = (prepared.train.x, prepared.train.data)

@@ -18,6 +18,10 @@ Layout of a run directory::
     metrics.json        fold, training and test scores of the best tree and the front
     pareto.png, leaves.png, policy.py, policy.h, policy.c, policy.md
 
+The run is the framework's seams composed: ``TableSearch`` (best-wise GE or NSGA-II) as the
+Search, ``dtcc.tabular.problem.Evaluator`` (vectorised fold scores) as the Evaluator behind
+``map_jobs``, and ``dtcc.run.RunDir`` with ``drive`` for the directory and the loop.
+
 Determinism: the folds come from ``SeedSequence(seed, spawn_key=(3,))`` and generation
 ``g`` breeds from ``(0, g)``; evaluation draws nothing, so the result is the same for any
 number of workers and across an interrupted and resumed run.
@@ -25,12 +29,10 @@ number of workers and across an interrupted and resumed run.
 
 from __future__ import annotations
 
-import csv
 import dataclasses
-import io
-import json
 import time
 from collections.abc import Callable, Mapping
+from concurrent.futures import Executor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -38,34 +40,25 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from dtcc.artifacts import ensure_writable_dir, write_json, write_text
+from dtcc.artifacts import write_text
 from dtcc.errors import DtccError
 from dtcc.grammar import Grammar, load
-from dtcc.parallel import make_executor, map_jobs
-from dtcc.policy import Policy
+from dtcc.run import Reporter, RunDir, Saved, drive, make_executor, map_jobs
+from dtcc.run.rundir import check_rows
 from dtcc.tabular.config import TabularConfig, dump_toml, from_dict, load_tabular_config
+from dtcc.tabular.finish import TabularOutcome, finish
 from dtcc.tabular.grammar import table_grammar
+from dtcc.tabular.nsga2 import non_dominated_sort
 from dtcc.tabular.problem import Evaluator, Prepared, prepare
 from dtcc.tabular.scoring import INVALID
-from dtcc.tabular.search import Population, breed, initial, merge
+from dtcc.tabular.search import Population, TableSearch, generation_rng
 from dtcc.workspace import resolve_grammar
 
-__all__ = ["CHECKPOINT_FORMAT", "TabularOutcome", "evolve_tabular", "resolve_config"]
+__all__ = ["KIND", "TabularOutcome", "evolve_tabular", "resolve_config"]
 
-CHECKPOINT_FORMAT = "dtcc.tabular.checkpoint/1"
+KIND = "tabular"
 Floats = NDArray[np.float64]
 Ints = NDArray[np.int64]
-
-
-@dataclass
-class TabularOutcome:
-    """What a run produced: its directory, best policy, front and scores."""
-
-    run_dir: Path
-    best: Policy | None
-    front: list[Policy] = field(default_factory=list)
-    metrics: dict[str, Any] = field(default_factory=dict)
-    log: list[dict[str, float]] = field(default_factory=list)
 
 
 def resolve_config(config: TabularConfig | Mapping[str, Any] | str | Path,
@@ -108,18 +101,11 @@ def _grammar(config: TabularConfig, prepared: Prepared, run_dir: Path) -> Gramma
     return grammar
 
 
-def _fingerprint(config: TabularConfig) -> str:
-    """The configuration minus what may change on resume (workers, generations, out)."""
-    run = dataclasses.replace(config.run, workers=1, out="")
-    return dump_toml(dataclasses.replace(
-        config, run=run, search=dataclasses.replace(config.search, generations=0)))
-
-
 class _Scorer:
     """Genotypes → signed scores, mapping once per genotype and scoring once per phenotype."""
 
-    def __init__(self, grammar: Grammar, config: TabularConfig, executor: Any) -> None:
-        self.grammar, self.config, self.executor = grammar, config, executor
+    def __init__(self, grammar: Grammar, config: TabularConfig) -> None:
+        self.grammar, self.config = grammar, config
         self.cache: dict[str | None, tuple[float, ...]] = {}
         self.phenotypes: dict[bytes, str | None] = {}
 
@@ -132,116 +118,109 @@ class _Scorer:
                 self.phenotypes.clear()
         return self.phenotypes.get(key)
 
-    def __call__(self, genotypes: Ints) -> tuple[Floats, int]:
+    def __call__(self, genotypes: Ints, executor: Executor) -> tuple[Floats, int]:
         texts = [self.phenotype(g) for g in genotypes]
         new = [t for t in dict.fromkeys(texts) if t not in self.cache]
-        for text, result in zip(new, map_jobs(self.executor, new), strict=True):
+        for text, result in zip(new, map_jobs(executor, new), strict=True):
             self.cache[text] = result
         if len(self.cache) > 200_000:
             self.cache = {t: self.cache[t] for t in texts}
         return np.array([self.cache[t] for t in texts], dtype=np.float64), len(new)
 
 
-def _log_row(config: TabularConfig, pop: Population, evaluations: int,
-             seconds: float) -> dict[str, float]:
-    from dtcc.tabular.nsga2 import non_dominated_sort
+@dataclass
+class TabularGenerations:
+    """The table search and its scorer: one :meth:`step` is one generation."""
 
+    config: TabularConfig
+    search: TableSearch
+    scorer: _Scorer | None = None
+    per_generation: int = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.per_generation = self.config.search.n_p
+
+    def done(self) -> int:
+        """Generations merged into the population so far."""
+        return self.search.next_generation
+
+    def step(self, executor: Executor, on_result: Callable[[int], None]) -> dict[str, Any]:
+        """Breed (or draw generation 0), score the new phenotypes, merge."""
+        if self.scorer is None:
+            raise RuntimeError("the scorer is attached when the executor exists")
+        rng = generation_rng(self.config.run.seed, self.search.next_generation)
+        scores, count = self.scorer(self.search.ask(rng), executor)
+        on_result(count)
+        self.search.tell(scores)
+        assert self.search.population is not None
+        return _log_row(self.config, self.search.population, count)
+
+    def state(self) -> dict[str, Any]:
+        """The population."""
+        return {"search": self.search.state()}
+
+    def summary(self, row: dict[str, Any]) -> str:
+        """Each objective's best."""
+        return "  ".join(f"{o.name} {row[f'best_{o.name}']:.4g}" for o in self.config.objectives)
+
+
+def _log_row(config: TabularConfig, pop: Population, evaluations: int) -> dict[str, Any]:
     valid = pop.scores[:, 0] > INVALID
-    row: dict[str, float] = {"generation": pop.generation}
+    row: dict[str, Any] = {}
     for j, objective in enumerate(config.objectives):
         column = pop.scores[valid, j]
-        best = objective.raw(float(column.max())) if column.size else float("nan")
-        row[f"best_{objective.name}"] = best
-        row[f"mean_{objective.name}"] = (objective.raw(float(column.mean())) if column.size
-                                         else float("nan"))
+        # No valid tree yet: the log shows the invalid score rather than NaN (JSON has none).
+        row[f"best_{objective.name}"] = objective.raw(float(column.max()) if column.size
+                                                      else INVALID)
+        row[f"mean_{objective.name}"] = objective.raw(float(column.mean()) if column.size
+                                                      else INVALID)
     row["front_size"] = int((non_dominated_sort(pop.scores) == 0).sum())
     row["valid_share"] = float(valid.mean())
     row["evaluations"] = evaluations
-    row["seconds"] = round(seconds, 3)
     return row
 
 
-def _csv(rows: list[dict[str, float]]) -> str:
-    out = io.StringIO()
-    if rows:
-        writer = csv.DictWriter(out, fieldnames=list(rows[0]), lineterminator="\n")
-        writer.writeheader()
-        writer.writerows(rows)
-    return out.getvalue()
+def _fingerprint(config: TabularConfig) -> str:
+    """The configuration minus what may change on resume (workers, generations, out)."""
+    run = dataclasses.replace(config.run, workers=1, out="")
+    return dump_toml(dataclasses.replace(
+        config, run=run, search=dataclasses.replace(config.search, generations=0)))
 
 
-def _checkpoint(run_dir: Path, stamp: str, pop: Population, rows: list[dict[str, float]]
-                ) -> None:
-    write_json(run_dir / "checkpoint.json", {"format": CHECKPOINT_FORMAT, "config": stamp,
-                                             "search": pop.state(), "log": rows})
-    write_text(run_dir / "log.csv", _csv(rows))
+def _legacy(data: dict[str, Any]) -> tuple[str, Saved] | None:
+    """A ``dtcc.tabular.checkpoint/1`` file (before the run framework), read as today's."""
+    if data.get("format") != "dtcc.tabular.checkpoint/1":
+        return None
+    return str(data.get("config")), Saved({"search": data.get("search")},
+                                          check_rows(data.get("log"), "checkpoint.json"))
 
 
-def _resume(run_dir: Path, config: TabularConfig,
-            stamp: str) -> tuple[Population, list[dict[str, float]]]:
-    where = str(run_dir / "checkpoint.json")
-    try:
-        data = json.loads((run_dir / "checkpoint.json").read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise DtccError(where, "no checkpoint to resume (start without --resume)") from None
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise DtccError(where, f"corrupted checkpoint ({exc})") from None
-    if not isinstance(data, dict) or data.get("format") != CHECKPOINT_FORMAT:
-        raise DtccError(where, f"not a {CHECKPOINT_FORMAT} checkpoint")
-    if data.get("config") != stamp:
-        raise DtccError(where, "was written by a different configuration; resume with the "
-                        "run's own config.toml")
-    pop = Population.from_state(data["search"], config.search, len(config.objectives))
-    rows = data.get("log")
-    if not isinstance(rows, list):
-        raise DtccError(where, "corrupted checkpoint (log is not a list)")
-    return pop, rows
+def _restore(config: TabularConfig, saved: Saved | None) -> TableSearch:
+    multi = config.multi_objective
+    if saved is None:
+        return TableSearch(config.search, multi)
+    population = Population.from_state(saved.part("search"), config.search,
+                                       len(config.objectives))
+    return TableSearch(config.search, multi, population)
 
 
-def _start(run_dir: Path, config: TabularConfig, resume: bool) -> None:
-    if (run_dir / "checkpoint.json").exists() and not resume:
-        raise DtccError(str(run_dir), "already holds a run; pass --resume to continue it or "
-                        "choose another --out")
-    ensure_writable_dir(run_dir)
-    if not resume:
-        write_text(run_dir / "config.toml", dump_toml(config))
+class _ProgressReporter(Reporter):
+    """Adapts the old ``progress(row)`` callback of ``evolve_tabular`` to a Reporter."""
 
+    def __init__(self, progress: Callable[[dict[str, Any]], None]) -> None:
+        self.progress = progress
 
-def _search(config: TabularConfig, scorer: _Scorer, run_dir: Path, resume: bool,
-            progress: Callable[[dict[str, float]], None] | None,
-            clock: Callable[[], float]) -> tuple[Population, list[dict[str, float]]]:
-    """The generational loop with a checkpoint after every generation."""
-    stamp, seed, multi = _fingerprint(config), config.run.seed, config.multi_objective
-    pop: Population | None = None
-    rows: list[dict[str, float]] = []
-    if resume:
-        pop, rows = _resume(run_dir, config, stamp)
-    elapsed0 = float(rows[-1]["seconds"]) if rows else 0.0
-    started = clock()
-    if pop is None:
-        genotypes = initial(config.search, seed)
-        scores, count = scorer(genotypes)
-        pop = Population(genotypes, scores, 0)
-        rows.append(_log_row(config, pop, count, elapsed0 + clock() - started))
-        _checkpoint(run_dir, stamp, pop, rows)
-        if progress:
-            progress(rows[-1])
-    while pop.generation < config.search.generations:
-        offspring, parents = breed(pop, config.search, multi, seed)
-        scores, count = scorer(offspring)
-        pop = merge(pop, parents, offspring, scores, multi)
-        rows.append(_log_row(config, pop, count, elapsed0 + clock() - started))
-        _checkpoint(run_dir, stamp, pop, rows)
-        if progress:
-            progress(rows[-1])
-    return pop, rows
+    def generation(self, row: dict[str, Any], summary: str) -> None:
+        """Hand the row on."""
+        self.progress(row)
 
 
 def evolve_tabular(config: TabularConfig | Mapping[str, Any] | str | Path,
                    out_dir: str | Path | None = None, *, resume: bool = False,
-                   workers: int | None = None, seed: int | None = None,
+                   force: bool = False, workers: int | None = None, seed: int | None = None,
                    generations: int | None = None,
-                   progress: Callable[[dict[str, float]], None] | None = None,
+                   progress: Callable[[dict[str, Any]], None] | None = None,
+                   reporter: Reporter | None = None,
                    command: str = "", clock: Callable[[], float] = time.monotonic
                    ) -> TabularOutcome:
     """Run (or resume) a tabular search and write its run directory.
@@ -250,10 +229,12 @@ def evolve_tabular(config: TabularConfig | Mapping[str, Any] | str | Path,
         config: A TOML path, parsed TOML data, or a ``TabularConfig``.
         out_dir: The run directory (default: the config's ``run.out``).
         resume: Continue the checkpoint in ``out_dir`` (``generations`` may be raised).
+        force: Start over in ``out_dir`` even if it holds a run or other files.
         workers: Override ``run.workers``; the result does not depend on it.
         seed: Override ``run.seed``.
         generations: Override ``search.generations``.
         progress: Called with each generation's log row after its checkpoint.
+        reporter: Progress callbacks (used instead of ``progress`` when given).
         command: The command line recorded in the policies' provenance.
         clock: Time source for the log's ``seconds`` column.
 
@@ -261,19 +242,28 @@ def evolve_tabular(config: TabularConfig | Mapping[str, Any] | str | Path,
         The outcome: best policy, front and the scores written to ``metrics.json``.
 
     Raises:
-        DtccError: bad config, unreadable table, grammar unfit for the table, or a run
-            directory that already holds a run (without ``resume``).
+        DtccError: bad config, unreadable table, grammar unfit for the table, a run
+            directory in use, or one that already holds a run (without ``resume``).
     """
-    from dtcc.tabular.finish import finish
-
     resolved = resolve_config(config, seed, workers, generations)
-    run_dir = Path(out_dir if out_dir is not None else resolved.run.out)
+    run_dir = RunDir(out_dir if out_dir is not None else resolved.run.out)
     resolved = dataclasses.replace(resolved, run=dataclasses.replace(resolved.run,
-                                                                     out=str(run_dir)))
+                                                                     out=str(run_dir.path)))
     prepared = prepare(resolved)
-    _start(run_dir, resolved, resume)
-    grammar = _grammar(resolved, prepared, run_dir)
-    with make_executor(resolved.run.workers, Evaluator, (resolved, prepared)) as executor:
-        scorer = _Scorer(grammar, resolved, executor)
-        pop, rows = _search(resolved, scorer, run_dir, resume, progress, clock)
-    return finish(resolved, prepared, grammar, pop, rows, run_dir, scorer.phenotype, command)
+    saved = run_dir.open(KIND, dump_toml(resolved), _fingerprint(resolved), resume=resume,
+                         force=force, legacy=_legacy)
+    with run_dir:
+        grammar = _grammar(resolved, prepared, run_dir.path)
+        steps = TabularGenerations(resolved, _restore(resolved, saved))
+        steps.scorer = _Scorer(grammar, resolved)
+        rows = list(saved.rows) if saved else []
+        if reporter is None and progress is not None:
+            reporter = _ProgressReporter(progress)
+        drive(steps, run_dir, rows, resolved.search.generations + 1,
+              lambda: make_executor(resolved.run.workers, Evaluator, (resolved, prepared)),
+              reporter, clock)
+        population = steps.search.population
+        if population is None:
+            raise DtccError(str(run_dir.path), "the search stopped before its first generation")
+        return finish(resolved, prepared, grammar, population, rows, run_dir.path,
+                      steps.scorer.phenotype, command)

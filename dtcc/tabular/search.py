@@ -6,7 +6,8 @@ parent replacement (an offspring takes its parent's slot only when strictly bett
 reused from ``dtcc.ge``. Multi-objective: NSGA-II — crowded binary tournaments for mating,
 and survival of the best ``n_p`` of parents plus offspring by rank and crowding.
 
-The population holds no generator: generation ``g`` breeds from
+:class:`TableSearch` is this search behind the run framework's Search seam (ask/tell, a
+plain-JSON state). It holds no generator: the caller passes generation ``g``'s, drawn from
 ``SeedSequence(seed, spawn_key=(0, g))``, so a resumed run is identical to an uninterrupted
 one. Scores are signed (higher is better) with shape ``(n_p, objectives)``.
 """
@@ -25,7 +26,8 @@ from dtcc.ge import as_population, one_point, random_population, replace_parents
 from dtcc.tabular.config import SearchSettings
 from dtcc.tabular.nsga2 import best_wise, crowded_tournament, survivors
 
-__all__ = ["STATE_FORMAT", "Population", "breed", "generation_rng", "initial", "merge"]
+__all__ = ["STATE_FORMAT", "Population", "TableSearch", "breed", "generation_rng", "initial",
+           "merge"]
 
 STATE_FORMAT = "dtcc.tabular.search/1"
 Ints = NDArray[np.int64]
@@ -70,20 +72,18 @@ class Population:
         return Population(genotypes, scores, generation)
 
 
-def initial(settings: SearchSettings, seed: int) -> Ints:
+def initial(settings: SearchSettings, rng: np.random.Generator) -> Ints:
     """The random initial population (generation 0)."""
-    return random_population(settings.n_p, settings.genotype_length, settings.codon_max,
-                             generation_rng(seed, 0))
+    return random_population(settings.n_p, settings.genotype_length, settings.codon_max, rng)
 
 
 def breed(population: Population, settings: SearchSettings, multi: bool,
-          seed: int) -> tuple[Ints, Ints]:
+          rng: np.random.Generator) -> tuple[Ints, Ints]:
     """Offspring of the next generation and the parent slot each came from.
 
     Draw order from the generation's generator: the mating tournament (NSGA-II only),
     then crossover, then mutation.
     """
-    rng = generation_rng(seed, population.generation + 1)
     n = settings.n_p
     if multi:
         parents = crowded_tournament(population.scores, n, rng)
@@ -106,3 +106,43 @@ def merge(population: Population, parents: Ints, offspring: Ints, scores: Floats
     kept, fitness = replace_parents(population.genotypes, population.scores[:, 0], parents,
                                     offspring, scores[:, 0], protected)
     return Population(kept, fitness[:, None].copy(), population.generation + 1)
+
+
+class TableSearch:
+    """Ask/tell over the population: ask the next genotypes, tell their signed scores."""
+
+    def __init__(self, settings: SearchSettings, multi: bool,
+                 population: Population | None = None) -> None:
+        self.settings, self.multi, self.population = settings, multi, population
+        self._asked: tuple[Ints, Ints | None] | None = None
+
+    @property
+    def next_generation(self) -> int:
+        """Which generation the next ask breeds (0: the initial population)."""
+        return 0 if self.population is None else self.population.generation + 1
+
+    def ask(self, rng: np.random.Generator) -> Ints:
+        """Genotypes to score: the initial population, then each generation's offspring."""
+        if self.population is None:
+            self._asked = (initial(self.settings, rng), None)
+        else:
+            offspring, parents = breed(self.population, self.settings, self.multi, rng)
+            self._asked = (offspring, parents)
+        return self._asked[0]
+
+    def tell(self, scores: Floats) -> None:
+        """Merge the scored genotypes of the last ask into the population."""
+        if self._asked is None:
+            raise RuntimeError("tell() without an ask()")
+        genotypes, parents = self._asked
+        self._asked = None
+        if self.population is None or parents is None:
+            self.population = Population(genotypes, scores, 0)
+        else:
+            self.population = merge(self.population, parents, genotypes, scores, self.multi)
+
+    def state(self) -> dict[str, Any]:
+        """The population's state (nothing is pending between generations)."""
+        if self.population is None:
+            raise RuntimeError("no population yet")
+        return self.population.state()

@@ -14,9 +14,9 @@ from dtcc.config import load
 from dtcc.evolve import evolve
 from dtcc.policy import load as load_policy
 from dtcc.rl import episode_seeds
+from dtcc.run import RunDir
 from dtcc.scoring import TEST_SPAWN_KEY, test_policy
 from dtcc.tasks import get_task
-from dtcc.workspace import RunDir
 from tests.runs import (
     final_state,
     interrupt_after_first_checkpoint,
@@ -86,7 +86,7 @@ def test_run_directory_holds_a_continuous_policy_in_every_target(
     outputs = policy["task"]["outputs"]
     assert outputs["kind"] == "continuous" and outputs["names"] == ["force"]
     assert len(outputs["table"]) == 4 and all(-1 <= row[0] <= 1 for row in outputs["table"])
-    best = json.loads((run / "checkpoint.json").read_text())["best"]
+    best = json.loads((run / "checkpoint.json").read_text())["state"]["best"]
     assert outputs["table"] == best["actions"]
     assert all(0 <= leaf["action"] < 4 and len(leaf["q"]) == 4
                for leaf in policy["leaves"].values())
@@ -147,7 +147,7 @@ def test_ctrl_c_finishes_the_generation_and_exits_cleanly(tmp_path: Path) -> Non
     assert "--resume" in err and "Traceback" not in err
     data = json.loads(checkpoint.read_text())
     assert 1 <= len(data["log"]) < 61
-    assert len(data["umda"]["history"]) == len(data["log"])
+    assert len(data["state"]["umda"]["history"]) == len(data["log"])
     assert main(["evolve", str(config), "--resume", "--generations", str(len(data["log"])),
                  "--quiet"]) == 0
     assert (tmp_path / "int" / "actions.png").exists()
@@ -158,7 +158,7 @@ def test_a_discrete_checkpoint_cannot_resume_as_co_evolution(tmp_path: Path) -> 
     evolve(config, RunDir(config.run.out))
     path = tmp_path / "run" / "checkpoint.json"
     data = json.loads(path.read_text())
-    del data["umda"]
+    del data["state"]["umda"]
     path.write_text(json.dumps(data))
     assert main(["evolve", str(_config(tmp_path, generations=1)), "--resume", "--quiet"]) == 2
 

@@ -84,9 +84,12 @@ def test_corrupted_checkpoint_is_refused_and_kept(tmp_path: Path) -> None:
     assert _run("evolve", str(config), "--quiet").returncode == 0
     checkpoint = tmp_path / "run" / "checkpoint.json"
     checkpoint.write_text('{"format": "dtcc.checkpoint/1", "config": ')
-    before = {p.name: p.read_bytes() for p in (tmp_path / "run").iterdir()}
+    # The lock marker .dtcc-run records who holds the run: it may change; nothing else may.
+    before = {p.name: p.read_bytes() for p in (tmp_path / "run").iterdir()
+              if p.name != ".dtcc-run"}
     _one_error_line(_run("evolve", str(config), "--resume"), "corrupted checkpoint")
-    assert {p.name: p.read_bytes() for p in (tmp_path / "run").iterdir()} == before
+    assert {p.name: p.read_bytes() for p in (tmp_path / "run").iterdir()
+            if p.name != ".dtcc-run"} == before
 
 
 @pytest.mark.e2e

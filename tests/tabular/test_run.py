@@ -87,7 +87,7 @@ def test_same_seed_same_run_whatever_the_workers(run: Path, tmp_path: Path) -> N
     evolve_tabular(config(), tmp_path / "again", workers=2)
     for name in ("policy.c", "grammar.bnf", "policy.md"):
         assert (tmp_path / "again" / name).read_text() == (run / name).read_text()
-    states = [json.loads((d / "checkpoint.json").read_text())["search"]
+    states = [json.loads((d / "checkpoint.json").read_text())["state"]["search"]
               for d in (tmp_path / "again", run)]
     assert states[0] == states[1]
     assert same_policy(tmp_path / "again" / "best.policy.json", run / "best.policy.json")
@@ -98,8 +98,8 @@ def test_resume_equals_an_uninterrupted_run(run: Path, tmp_path: Path) -> None:
     evolve_tabular(config(), out, generations=2)
     # Resume from the run's own resolved config.toml, as ``dtcc evolve --resume`` would.
     evolve_tabular(out / "config.toml", out, resume=True, generations=SHORT["generations"])
-    state = json.loads((out / "checkpoint.json").read_text())["search"]
-    assert state == json.loads((run / "checkpoint.json").read_text())["search"]
+    state = json.loads((out / "checkpoint.json").read_text())["state"]["search"]
+    assert state == json.loads((run / "checkpoint.json").read_text())["state"]["search"]
     assert same_policy(out / "best.policy.json", run / "best.policy.json")
 
 

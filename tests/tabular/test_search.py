@@ -8,20 +8,20 @@ import pytest
 from dtcc.errors import ConfigError
 from dtcc.tabular.config import SearchSettings
 from dtcc.tabular.nsga2 import non_dominated_sort
-from dtcc.tabular.search import Population, breed, initial, merge
+from dtcc.tabular.search import Population, breed, generation_rng, initial, merge
 
 SETTINGS = SearchSettings(n_p=8, genotype_length=6, codon_max=50)
 
 
 def population(objectives: int, seed: int = 0) -> Population:
-    genotypes = initial(SETTINGS, seed)
+    genotypes = initial(SETTINGS, generation_rng(seed, 0))
     scores = np.random.default_rng(seed).random((SETTINGS.n_p, objectives))
     return Population(genotypes, scores, 0)
 
 
 def test_single_objective_pairs_the_best_and_never_loses_fitness() -> None:
     pop = population(1)
-    offspring, parents = breed(pop, SETTINGS, False, seed=3)
+    offspring, parents = breed(pop, SETTINGS, False, generation_rng(3, pop.generation + 1))
     assert parents.tolist() == np.argsort(-pop.scores[:, 0], kind="stable").tolist()
     told = np.random.default_rng(9).random((SETTINGS.n_p, 1))
     after = merge(pop, parents, offspring, told, False)
@@ -31,7 +31,7 @@ def test_single_objective_pairs_the_best_and_never_loses_fitness() -> None:
 
 def test_nsga2_survival_keeps_the_union_front() -> None:
     pop = population(2)
-    offspring, parents = breed(pop, SETTINGS, True, seed=3)
+    offspring, parents = breed(pop, SETTINGS, True, generation_rng(3, pop.generation + 1))
     told = np.random.default_rng(9).random((SETTINGS.n_p, 2))
     after = merge(pop, parents, offspring, told, True)
     union = np.vstack([pop.scores, told])
@@ -43,9 +43,9 @@ def test_nsga2_survival_keeps_the_union_front() -> None:
 
 def test_breeding_depends_on_seed_and_generation_only() -> None:
     pop = population(2)
-    a, _ = breed(pop, SETTINGS, True, seed=1)
-    b, _ = breed(pop, SETTINGS, True, seed=1)
-    c, _ = breed(Population(pop.genotypes, pop.scores, 5), SETTINGS, True, seed=1)
+    a, _ = breed(pop, SETTINGS, True, generation_rng(1, pop.generation + 1))
+    b, _ = breed(pop, SETTINGS, True, generation_rng(1, pop.generation + 1))
+    c, _ = breed(Population(pop.genotypes, pop.scores, 5), SETTINGS, True, generation_rng(1, 6))
     assert np.array_equal(a, b) and not np.array_equal(a, c)
 
 

@@ -1,16 +1,26 @@
-"""Executors for fitness evaluation: in-process or worker processes, one seam for both.
+"""The Executor seam: where evaluations run (this process or local worker processes).
 
-The evolve loop only ever calls ``map_jobs(executor, jobs)``. Each worker builds its heavy
-state (the environment, compiled-tree cache) once, through ``factory(*args)``, and keeps it
-for every job it is given; results come back in job order, so the outcome does not depend on
-the number of workers. A distributed engine (Dask's ``Client.get_executor()`` is a
-``concurrent.futures.Executor``) plugs in at ``make_executor``.
+A run kind only ever calls ``make_executor(workers, factory, args)`` and
+``map_jobs(executor, jobs)``. Each worker builds its heavy state (environment, tree cache,
+data table) once, through ``factory(*args)``, and keeps it for every job it is given; results
+come back in job order, so the outcome does not depend on the number of workers. Another
+engine plugs in by returning a ``concurrent.futures.Executor`` from ``make_executor``; no run
+kind changes.
+
+Workers never outlive their run: each asks the kernel to kill it when its parent dies
+(``PR_SET_PDEATHSIG`` on Linux) and also watches its parent's pid, so a SIGKILLed ``dtcc
+evolve`` leaves no idle processes behind (and no worker keeps the run directory's lock).
 """
 
 from __future__ import annotations
 
+import ctypes
 import multiprocessing
+import os
 import signal
+import sys
+import threading
+import time
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import Executor, Future, ProcessPoolExecutor
 from typing import Any, TypeVar
@@ -28,8 +38,28 @@ def _initialise(factory: Callable[..., Callable[[Any], Any]], args: tuple[Any, .
     # Ctrl-C belongs to the parent, which finishes the generation and checkpoints; a worker
     # dying on SIGINT mid-job would lose that generation.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _die_with_parent(os.getppid())
     global _WORKER
     _WORKER = factory(*args)
+
+
+def _die_with_parent(parent: int) -> None:
+    """End this worker when ``parent`` is gone, however it died."""
+    if sys.platform == "linux":
+        try:
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+        except (OSError, AttributeError):
+            pass
+    if os.getppid() != parent:  # the parent died before the request took effect
+        os._exit(1)
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="dtcc-parent-watch", daemon=True).start()
 
 
 def _run(job: Any) -> Any:
@@ -86,8 +116,6 @@ def make_executor(
 
 def _threads_unsafe() -> bool:
     # fork is fast and fine on Linux for our single-threaded parent; elsewhere use spawn.
-    import sys
-
     return sys.platform != "linux"
 
 

@@ -1,0 +1,206 @@
+"""The Evaluator seam of gymnasium runs, shared by discrete and co-evolution runs.
+
+A job is small plain data (a phenotype's text, its ``SeedSequence``, the action table a
+continuous tree's slots index); a :class:`FitnessWorker`, built once per worker process,
+holds the environment and a parsed-tree cache and turns a job into an :class:`Evaluation`.
+Also here: what both run kinds record (the best individual, the log row), their
+configuration fingerprint, and the reader of the checkpoints older dtcc versions wrote.
+"""
+
+from __future__ import annotations
+
+import statistics
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from dtcc.config import RunConfig, dump_toml
+from dtcc.errors import DtccError
+from dtcc.grammar import Grammar
+from dtcc.ir import parse
+from dtcc.ir.nodes import Tree
+from dtcc.ir.program import Features
+from dtcc.rl import INVALID_FITNESS, ActionTable, EarlyStopping, Evaluator, TrainResult
+from dtcc.run.rundir import RunDir, Saved, rows_from_lists
+from dtcc.tasks import TaskSpec
+from dtcc.workspace import task_for
+
+__all__ = ["LOG_COLUMNS", "Best", "Evaluation", "FitnessWorker", "Job", "Mapper", "TreeCache",
+           "fingerprint", "log_row", "open_run"]
+
+LOG_COLUMNS = ("generation", "best", "mean", "median", "valid_share", "evaluations",
+               "env_steps", "seconds")
+
+
+@dataclass(frozen=True, slots=True)
+class Job:
+    """One fitness evaluation: a phenotype (None for an invalid genotype) and its seed.
+
+    ``table`` is the action set a continuous task's slots index (co-evolution), else None.
+    """
+
+    phenotype: str | None
+    seed: np.random.SeedSequence
+    table: ActionTable | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class Evaluation:
+    """A worker's answer: fitness, the learned leaf tables and the steps it cost."""
+
+    fitness: float
+    q: tuple[tuple[float, ...], ...] = ()
+    visits: tuple[tuple[int, ...], ...] = ()
+    steps: int = 0
+
+
+class FitnessWorker:
+    """What each worker process holds: one environment, reused for every job."""
+
+    def __init__(self, config: RunConfig) -> None:
+        task = task_for(config)
+        delta = config.fitness.early_stopping
+        early = EarlyStopping(delta) if delta else None
+        self._evaluator = Evaluator(task, config.qlearning, config.fitness.episodes, early,
+                                    Features(config.task.features))
+        self._trees = TreeCache(task, config.grammar.path)
+
+    def close(self) -> None:
+        """Release the environment."""
+        self._evaluator.close()
+
+    def __call__(self, job: Job) -> Evaluation:
+        """Train the job's tree and report its fitness (−1000 for an invalid genotype)."""
+        if job.phenotype is None:
+            return Evaluation(INVALID_FITNESS)
+        tree = self._trees(job.phenotype)
+        result: TrainResult = self._evaluator.train(tree, job.seed, job.table)
+        return Evaluation(result.fitness, result.q, result.visits, result.steps)
+
+
+@dataclass(frozen=True)
+class Best:
+    """The best individual seen so far, with what its leaves learned.
+
+    For co-evolution it is the best *pair*: ``actions`` holds its action set (one row per
+    slot); discrete runs leave it empty and never write it, so their checkpoints are as
+    they always were.
+    """
+
+    fitness: float
+    genotype: list[int]
+    phenotype: str
+    generation: int
+    q: tuple[tuple[float, ...], ...] = ()
+    visits: tuple[tuple[int, ...], ...] = ()
+    actions: ActionTable = ()
+
+    def to_json(self) -> dict[str, Any]:
+        """Plain JSON for the checkpoint."""
+        data: dict[str, Any] = {
+            "fitness": self.fitness, "genotype": self.genotype, "phenotype": self.phenotype,
+            "generation": self.generation, "q": [list(r) for r in self.q],
+            "visits": [list(r) for r in self.visits]}
+        if self.actions:
+            data["actions"] = [list(r) for r in self.actions]
+        return data
+
+    @staticmethod
+    def from_json(data: dict[str, Any]) -> Best:
+        """Inverse of ``to_json`` (the checkpoint reader validates the shape first)."""
+        return Best(float(data["fitness"]), [int(c) for c in data["genotype"]],
+                    str(data["phenotype"]), int(data["generation"]),
+                    tuple(tuple(float(v) for v in r) for r in data["q"]),
+                    tuple(tuple(int(v) for v in r) for r in data["visits"]),
+                    tuple(tuple(float(v) for v in r) for r in data.get("actions", [])))
+
+
+class Mapper:
+    """Genotype → phenotype text in the parent; parsing happens in the workers."""
+
+    def __init__(self, grammar: Grammar, max_wraps: int) -> None:
+        self.grammar, self.max_wraps = grammar, max_wraps
+
+    def __call__(self, genotype: np.ndarray[Any, Any]) -> str | None:
+        """The phenotype, or None for a genotype that maps to nothing."""
+        mapping = self.grammar.map(genotype, max_wraps=self.max_wraps)
+        return None if mapping is None else mapping.phenotype
+
+
+class TreeCache:
+    """Phenotype text → typed tree, cached (populations repeat phenotypes a lot).
+
+    It lives in each worker, so the parsing — a large share of a generation's cost for
+    1024-codon genotypes — runs in parallel rather than in the parent.
+    """
+
+    def __init__(self, task: TaskSpec, grammar_name: str) -> None:
+        self.task, self.grammar_name = task, grammar_name
+        self._cache: dict[str, Tree] = {}
+
+    def __call__(self, text: str) -> Tree:
+        """The tree of a phenotype (an error naming the grammar if the DSL rejects it)."""
+        tree = self._cache.get(text)
+        if tree is None:
+            try:
+                tree = parse(text, self.task.signature)
+            except DtccError as exc:
+                raise DtccError(f"grammar {self.grammar_name}",
+                                f"produced a phenotype the policy DSL rejects: {exc}") from exc
+            if len(self._cache) > 50_000:
+                self._cache.clear()
+            self._cache[text] = tree
+        return tree
+
+
+def log_row(fitness: list[float], results: list[Evaluation]) -> dict[str, Any]:
+    """A generation's log figures: population fitness plus what its evaluations cost."""
+    valid = [f for f in fitness if f > INVALID_FITNESS]
+    told = [r for r in results if r.fitness > INVALID_FITNESS]
+    return {"best": max(fitness),
+            "mean": statistics.fmean(valid) if valid else INVALID_FITNESS,
+            "median": statistics.median(valid) if valid else INVALID_FITNESS,
+            "valid_share": len(told) / len(results) if results else 0.0,
+            "evaluations": len(results), "env_steps": sum(r.steps for r in results)}
+
+
+def summary(row: dict[str, Any]) -> str:
+    """The progress text of a log row."""
+    return (f"best {row['best']:.2f}  mean {row['mean']:.2f}  "
+            f"valid {row['valid_share']:.0%}")
+
+
+def fingerprint(config: RunConfig) -> str:
+    """The configuration minus what may change on resume (workers, generations, out)."""
+    run = replace(config.run, workers=1, generations=0, out="")
+    return dump_toml(replace(config, run=run))
+
+
+def _legacy(data: dict[str, Any]) -> tuple[str, Saved] | None:
+    """A ``dtcc.checkpoint/1`` file (dtcc 0.1 before the run framework), read as today's."""
+    if data.get("format") != "dtcc.checkpoint/1":
+        return None
+    state: dict[str, Any] = {key: data[key] for key in ("ge", "best", "umda") if key in data}
+    if "ge" not in state or "best" not in state:
+        raise DtccError("checkpoint", "corrupted checkpoint (no ge or best state)")
+    return str(data.get("config")), Saved(state, rows_from_lists(data.get("log"), LOG_COLUMNS,
+                                                                 "checkpoint"))
+
+
+def open_run(config: RunConfig, run_dir: RunDir, kind: str, *, resume: bool,
+             force: bool = False) -> Saved | None:
+    """Lock and start (None) or resume (the saved state) a gymnasium run's directory."""
+    return run_dir.open(kind, dump_toml(config), fingerprint(config), resume=resume,
+                        force=force, legacy=_legacy)
+
+
+def read_best(state: dict[str, Any], where: str) -> Best | None:
+    """The checkpoint's best individual (None before any valid one was seen)."""
+    data = state.get("best")
+    if data is None:
+        return None
+    try:
+        return Best.from_json(data)
+    except (KeyError, TypeError, ValueError, IndexError, OverflowError) as exc:
+        raise DtccError(where, f"corrupted checkpoint (best: {exc})") from None

@@ -1,0 +1,17 @@
+"""The run framework: every run kind is a composition of four seams.
+
+* **Search** — ask/tell with a plain-JSON state (``dtcc.ge.GrammaticalEvolution``,
+  ``dtcc.coevo.UMDA``, the tabular population); randomness comes in from the caller.
+* **Evaluator** — a picklable job → result, heavy state built once per worker process.
+* **Executor** — ``make_executor`` / ``map_jobs``: this process or local worker processes.
+* **RunDir** — lock, config, checkpoint, log, resume and outputs, one implementation.
+
+``drive`` is the one generational loop; a run kind hands it a ``Generations`` object.
+"""
+
+from dtcc.run.executor import SerialExecutor, make_executor, map_jobs
+from dtcc.run.loop import Generations, Reporter, RunOutcome, StopFlag, drive
+from dtcc.run.rundir import CHECKPOINT_FORMAT, LogRows, RunDir, Saved
+
+__all__ = ["CHECKPOINT_FORMAT", "Generations", "LogRows", "Reporter", "RunDir", "RunOutcome",
+           "Saved", "SerialExecutor", "StopFlag", "drive", "make_executor", "map_jobs"]

@@ -7,35 +7,39 @@
     closure cache is cleared each repeat, so compilation is included).
 (c) thesis-style: the loop of the original code — the tree as Python source exec'd per step
     into ``out``/``leaf`` variables, numpy arrays for leaf Q-values, ``np.random`` for
-    ε-greedy and numpy argmax.
+    ε-greedy and numpy argmax, and a Q update per step. It does all of that work, but the
+    action it sends to the environment is the one (b) took at that step (and its update
+    uses that action), so (c) steps through the very trajectories of (a) and (b): the same
+    number of steps per episode, asserted.
 All three use ``gymnasium.make(id, disable_env_checker=True)`` (TimeLimit kept), the same
-tree, the same Q-learning parameters and the same episode seeds; measurements are
-interleaved per repeat and the medians reported, in process CPU time by default (other jobs
-on a shared machine inflate wall time unevenly; ``--clock wall`` for perf_counter). Last line:
-``overhead=<b/a> speedup_vs_thesis=<c/b>``.
+Q-learning parameters and the same episode seeds. Two trees: ``early`` (the structure of an
+evolved tree whose untrained leaves fail in ~20 steps) and ``late`` (the solved 2-split tree
+of ``tests/data/quick_cartpole.policy.json`` with learned leaves, seeded so that every
+episode lasts the full 500 steps). Measurements are interleaved per repeat and the medians
+reported, in process CPU time by default (other jobs on a shared machine inflate wall time
+unevenly; ``--clock wall`` for perf_counter). Last lines, one per tree:
+``<tree>: overhead=<b/a> speedup_vs_thesis=<c/b>``. Results: ``evaluation.json`` under
+``runs/benchmarks/results/`` (the tracked ``benchmarks/results/`` with ``--write``).
 """
 
 from __future__ import annotations
 
 import argparse
-import json
-import platform
 import statistics
 import time
 from collections.abc import Callable
-from pathlib import Path
 from typing import Any
 
 import gymnasium
 import numpy as np
+from results_io import add_write_flag, save
 
 from dtcc.ir.nodes import Compare, Const, Leaf, Learned, Split, Tree, Var
-from dtcc.ir.walk import number_leaves
+from dtcc.ir.walk import leaves, number_leaves
 from dtcc.rl import Evaluator, QParams, clear_cache, episode_seeds
 from dtcc.tasks import TaskSpec, get_task
 
 CLOCK = time.process_time  # CPU time of this process: robust when other jobs share the cores
-RESULTS = Path(__file__).parent / "results" / "evaluation.json"
 PARAMS = QParams(epsilon=0.05, learning_rate=0.001, discount=0.9, q_low=-1.0, q_high=1.0)
 
 
@@ -57,25 +61,29 @@ def evolved_tree() -> Tree:
     return number_leaves(_if(3, "<", 0.414, middle, _leaf()))
 
 
-THESIS_SOURCE = """\
-if _in_3 < 0.414:
-    if _in_3 < -0.626:
-        out = "leaf_0.get_action()"; leaf = "leaf_0"
-    else:
-        if _in_2 < 0.152:
-            if _in_2 > -0.008:
-                if _in_3 > -0.226:
-                    out = "leaf_1.get_action()"; leaf = "leaf_1"
-                else:
-                    out = "leaf_2.get_action()"; leaf = "leaf_2"
-            else:
-                out = "leaf_3.get_action()"; leaf = "leaf_3"
-        else:
-            out = "leaf_4.get_action()"; leaf = "leaf_4"
-else:
-    out = "leaf_5.get_action()"; leaf = "leaf_5"
-"""
-"""The tree as the original code's phenotype becomes after its leaf substitution."""
+def solved_tree() -> Tree:
+    """The simplified quick CartPole tree (θ < −0.018, then ω < −0.346), leaves learned."""
+    return number_leaves(_if(2, "<", -0.018, _leaf(), _if(3, "<", -0.346, _leaf(), _leaf())))
+
+
+def thesis_source(tree: Tree) -> str:
+    """The tree as the original code's phenotype becomes after its leaf substitution."""
+    lines: list[str] = []
+
+    def emit(node: Tree, indent: str) -> None:
+        if isinstance(node, Leaf):
+            lines.append(f'{indent}out = "leaf_{node.id}.get_action()"; leaf = "leaf_{node.id}"')
+            return
+        assert isinstance(node, Split)
+        test = node.test
+        assert isinstance(test.left, Var) and isinstance(test.right, Const)
+        lines.append(f"{indent}if _in_{test.left.index} {test.op} {test.right.value!r}:")
+        emit(node.then, indent + "    ")
+        lines.append(f"{indent}else:")
+        emit(node.other, indent + "    ")
+
+    emit(tree, "")
+    return "\n".join(lines) + "\n"
 
 
 class RecordActions(gymnasium.Wrapper):
@@ -132,15 +140,19 @@ class ThesisLeaf:
 
 
 class ThesisTree:
-    """The original code's tree object: the phenotype exec'd per step with its leaves."""
+    """The original code's tree object: the phenotype exec'd per step with its leaves.
 
-    def __init__(self) -> None:
-        self.code = compile(THESIS_SOURCE, "<string>", "exec", optimize=2)
-        self.leaves = {f"leaf_{i}": ThesisLeaf(2) for i in range(6)}
+    ``replay`` (optional) is the action to send at each step: the leaf still draws its own
+    ε-greedy action (the work is done), then the replayed one is taken and learned from.
+    """
+
+    def __init__(self, source: str, n_leaves: int) -> None:
+        self.code = compile(source, "<string>", "exec", optimize=2)
+        self.leaves = {f"leaf_{i}": ThesisLeaf(2) for i in range(n_leaves)}
         self.last_leaf: ThesisLeaf | None = None
         self.reward = 0.0
 
-    def __call__(self, obs: list[float]) -> int:
+    def __call__(self, obs: list[float], replay: int | None = None) -> int:
         variables: dict[str, Any] = {f"_in_{i}": v for i, v in enumerate(obs)}
         variables.update(self.leaves)
         exec(self.code, variables)
@@ -148,7 +160,10 @@ class ThesisTree:
         if self.last_leaf is not None:
             self.last_leaf.update(self.reward, float(np.max(leaf.q)))
         self.last_leaf = leaf
-        return leaf.get_action()
+        action = leaf.get_action()
+        if replay is not None:
+            leaf.last_action = action = replay
+        return action
 
 
 def bare(env: Any, seeds: list[int], actions: list[list[int]]) -> tuple[float, int]:
@@ -168,73 +183,90 @@ def dtcc_loop(evaluator: Evaluator, tree: Tree, seed: int) -> tuple[float, int]:
     return CLOCK() - start, result.steps
 
 
-def thesis_loop(env: Any, seeds: list[int], seed: int) -> tuple[float, int]:
-    """The original fitness loop: exec'd tree, numpy leaves, a final bootstrap update."""
+def thesis_loop(env: Any, tree: Tree, seeds: list[int], seed: int,
+                actions: list[list[int]]) -> tuple[float, int]:
+    """The original fitness loop on (b)'s trajectories: exec'd tree, numpy leaves, updates."""
     np.random.seed(seed)
-    tree, steps = ThesisTree(), 0
+    thesis, steps = ThesisTree(thesis_source(tree), len(leaves(tree))), 0
     start = CLOCK()
-    for env_seed in seeds:
+    for env_seed, episode in zip(seeds, actions, strict=True):
         obs, _ = env.reset(seed=env_seed)
-        tree.last_leaf = None
-        while True:
-            action = tree(list(obs.flatten()))
-            obs, reward, terminated, truncated, _ = env.step(action)
-            tree.reward = reward
+        thesis.last_leaf = None
+        for replay in episode:
+            obs, reward, terminated, truncated, _ = env.step(thesis(list(obs.flatten()), replay))
+            thesis.reward = reward
             steps += 1
             if terminated or truncated:
                 break
-        tree(list(obs.flatten()))  # the original's last update, from the final state
+        thesis(list(obs.flatten()))  # the original's last update, from the final state
     return CLOCK() - start, steps
+
+
+def late_seed(task: TaskSpec, tree: Tree, episodes: int) -> int:
+    """The first seed whose training episodes of ``tree`` all last 500 steps."""
+    for seed in range(200):
+        if all(len(episode) == 500 for episode in record_actions(task, tree, seed, episodes)):
+            return seed
+    raise SystemExit("no seed in 0..199 keeps the late tree up for 500 steps every episode")
+
+
+def measure(task: TaskSpec, tree: Tree, seed: int, episodes: int,
+            repeats: int) -> dict[str, Any]:
+    """Interleaved repeats of (a), (b), (c) on one tree and seed; all on one trajectory set."""
+    env = gymnasium.make(task.id, disable_env_checker=True)  # what TaskSpec.make builds
+    evaluator = Evaluator(task, PARAMS, n_episodes=episodes)
+    seeds = episode_seeds(seed, episodes, "train")
+    actions = record_actions(task, tree, seed, episodes)
+    samples: dict[str, list[float]] = {"bare": [], "dtcc": [], "thesis": []}
+    steps: dict[str, int] = {}
+    runs: tuple[tuple[str, Callable[[], tuple[float, int]]], ...] = (
+        ("bare", lambda: bare(env, seeds, actions)),
+        ("dtcc", lambda: dtcc_loop(evaluator, tree, seed)),
+        ("thesis", lambda: thesis_loop(env, tree, seeds, seed, actions)),
+    )
+    for _ in range(repeats):  # interleaved, so load changes hit all three alike
+        for name, run in runs:
+            seconds, n = run()
+            samples[name].append(seconds / n * 1e6)
+            steps[name] = n
+    assert steps["bare"] == steps["dtcc"] == steps["thesis"] == sum(map(len, actions)), steps
+    us = {name: statistics.median(values) for name, values in samples.items()}
+    return {"seed": seed, "steps_per_repeat": steps,
+            "steps_per_episode": steps["dtcc"] / episodes, "us_per_step_median": us,
+            "overhead": us["dtcc"] / us["bare"], "speedup_vs_thesis": us["thesis"] / us["dtcc"],
+            "us_per_step_samples": samples}
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=50, help="episodes per repeat")
     parser.add_argument("--repeats", type=int, default=21, help="repeats (medians reported)")
-    parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--out", type=Path, default=RESULTS)
+    parser.add_argument("--seed", type=int, default=0, help="the early tree's seed")
     parser.add_argument("--clock", choices=("cpu", "wall"), default="cpu",
                         help="cpu: process CPU time (default; robust on shared machines); "
                              "wall: perf_counter")
+    add_write_flag(parser)
     args = parser.parse_args()
     global CLOCK
     CLOCK = time.process_time if args.clock == "cpu" else time.perf_counter
-    task, tree = get_task("CartPole-v1"), evolved_tree()
-    env = gymnasium.make(task.id, disable_env_checker=True)  # what TaskSpec.make builds
-    evaluator = Evaluator(task, PARAMS, n_episodes=args.episodes)
-    seeds = episode_seeds(args.seed, args.episodes, "train")
-    actions = record_actions(task, tree, args.seed, args.episodes)
-    samples: dict[str, list[float]] = {"bare": [], "dtcc": [], "thesis": []}
-    steps: dict[str, int] = {}
-    runs: tuple[tuple[str, Callable[[], tuple[float, int]]], ...] = (
-        ("bare", lambda: bare(env, seeds, actions)),
-        ("dtcc", lambda: dtcc_loop(evaluator, tree, args.seed)),
-        ("thesis", lambda: thesis_loop(env, seeds, args.seed)),
-    )
-    for _ in range(args.repeats):  # interleaved, so load changes hit all three alike
-        for name, run in runs:
-            seconds, n = run()
-            samples[name].append(seconds / n * 1e6)
-            steps[name] = n
-    write_report(args, samples, steps)
-
-
-def write_report(args: argparse.Namespace, samples: dict[str, list[float]],
-                 steps: dict[str, int]) -> None:
-    us = {name: statistics.median(values) for name, values in samples.items()}
-    overhead, speedup = us["dtcc"] / us["bare"], us["thesis"] / us["dtcc"]
-    report = {
+    task = get_task("CartPole-v1")
+    trees = {"early": (evolved_tree(), args.seed),
+             "late": (solved_tree(), late_seed(task, solved_tree(), args.episodes))}
+    report: dict[str, Any] = {
         "benchmark": "evaluation", "env": "CartPole-v1", "episodes": args.episodes,
-        "repeats": args.repeats, "seed": args.seed, "clock": args.clock,
-        "steps_per_repeat": steps, "us_per_step_median": us, "us_per_step_samples": samples,
-        "overhead": overhead, "speedup_vs_thesis": speedup,
-        "python": platform.python_version(), "gymnasium": gymnasium.__version__,
-    }
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps(report, indent=2) + "\n")
-    for name in ("bare", "dtcc", "thesis"):
-        print(f"{name:>7}: {us[name]:7.2f} µs/step ({steps[name]} steps/repeat)")
-    print(f"overhead={overhead:.2f} speedup_vs_thesis={speedup:.2f}")
+        "repeats": args.repeats, "clock": args.clock, "gymnasium": gymnasium.__version__}
+    for name, (tree, seed) in trees.items():
+        report[name] = measure(task, tree, seed, args.episodes, args.repeats)
+    save("evaluation.json", report, args.write)
+    for name in trees:
+        part = report[name]
+        for loop in ("bare", "dtcc", "thesis"):
+            print(f"{name:>5} {loop:>7}: {part['us_per_step_median'][loop]:7.2f} µs/step "
+                  f"({part['steps_per_repeat'][loop]} steps/repeat)")
+    for name in trees:
+        print(f"{name}: overhead={report[name]['overhead']:.2f} "
+              f"speedup_vs_thesis={report[name]['speedup_vs_thesis']:.2f} "
+              f"({report[name]['steps_per_episode']:.0f} steps/episode)")
 
 
 if __name__ == "__main__":

@@ -7,30 +7,28 @@ the same seeded genotypes; their phenotypes must be identical.
 
     python benchmarks/mapping.py [--n 200] [--repeats 7] [--seconds 20]
 
-Prints a table, the ratio, and last ``speedup=<x>``; writes benchmarks/results/mapping.json.
+Prints a table, the ratio, and last ``speedup=<x>``; writes ``mapping.json`` under
+``runs/benchmarks/results/`` (the tracked ``benchmarks/results/`` with ``--write``, or ``--out``).
 """
 
 from __future__ import annotations
 
 import argparse
-import json
-import os
 import platform
 import re
 import statistics
 import sys
-import tempfile
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import numpy as np
+from results_io import add_write_flag, save
 
 from dtcc.grammar import Grammar, NonTerminal, load
 
 ROOT = Path(__file__).resolve().parent.parent
 GRAMMAR = ROOT / "grammars" / "cartpole_orthogonal.bnf"
-RESULTS = ROOT / "benchmarks" / "results" / "mapping.json"
 _FIRST_RULE = re.compile(r"<[^> ]+>")  # the thesis code's pattern
 
 
@@ -111,7 +109,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seconds", type=float, default=20.0,
                         help="stop adding repeats beyond 5 once this much time has passed")
     parser.add_argument("--seed", type=int, default=2024)
-    parser.add_argument("--out", type=Path, default=RESULTS)
+    parser.add_argument("--out", type=Path, default=None,
+                        help="results file (default: see --write)")
+    add_write_flag(parser)
     args = parser.parse_args(argv)
 
     grammar = load(GRAMMAR)
@@ -130,24 +130,15 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{'dtcc compiled stack':<28}{dtcc_rate:>22.1f}")
     print(f"{'thesis string rewriting':<28}{base_rate:>22.1f}")
     print(f"ratio dtcc/thesis = {speedup:.2f}")
-    _write(args.out, {
+    save("mapping.json", {
         "grammar": str(GRAMMAR.relative_to(ROOT)), "genotypes": args.n,
         "genotype_length": args.length, "codon_range": [0, 40000], "seed": args.seed,
         "valid": valid, "repeats": len(dtcc_times),
         "dtcc_mappings_per_s": dtcc_rate, "baseline_mappings_per_s": base_rate,
         "speedup": speedup, "python": sys.version.split()[0], "machine": platform.machine(),
-    })
+    }, args.write, args.out)
     print(f"speedup={speedup:.2f}")
     return 0
-
-
-def _write(path: Path, data: dict[str, object]) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    with os.fdopen(fd, "w", encoding="utf-8") as handle:
-        json.dump(data, handle, indent=2)
-        handle.write("\n")
-    os.replace(tmp, path)
 
 
 if __name__ == "__main__":

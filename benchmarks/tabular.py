@@ -11,13 +11,12 @@ majority-class leaves), checked to predict as scikit-learn does, and scored with
 ``dtcc.metrics.complexity`` (M of the tree as fitted, and after ``merge``, which removes the
 splits whose two sides predict one class). dtcc's tree is compiled to C and the C is run on
 every row of the table against the interpreter. Needs scikit-learn and gcc.
-Results: ``benchmarks/results/tabular.json``.
+Results: ``runs/benchmarks/results/tabular.json`` (``benchmarks/results/`` with ``--write``).
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import statistics
 import sys
 import tempfile
@@ -29,6 +28,8 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))  # tests.emit.harness runs the compiled C
+
+from results_io import add_write_flag, save  # noqa: E402
 
 from dtcc.emit import resolve  # noqa: E402
 from dtcc.ir.execute import act  # noqa: E402
@@ -120,6 +121,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--datasets", nargs="+", default=list(DATASETS), choices=DATASETS)
+    add_write_flag(parser)
     args = parser.parse_args()
     print(f"{'dataset':<14}{'seed':>5}  {'dtcc':>7} {'M':>7} {'lvs':>4}  "
           f"{'CART=lv':>7} {'M':>7} {'M mrg':>7}  {'CART=d':>7} {'M':>7} {'M mrg':>7}"
@@ -141,9 +143,7 @@ def main() -> None:
               f"  CART same leaves {s['cart_leaves']['test_accuracy']:.3f} "
               f"(M {s['cart_leaves']['M']:.1f})  CART same depth "
               f"{s['cart_depth']['test_accuracy']:.3f} (M {s['cart_depth']['M']:.1f})")
-    out = ROOT / "benchmarks" / "results" / "tabular.json"
-    out.write_text(json.dumps({"runs": results, "mean": summary}, indent=2) + "\n")
-    print(f"wrote {out.relative_to(ROOT)}")
+    save("tabular.json", {"runs": results, "mean": summary}, args.write)
 
 
 if __name__ == "__main__":

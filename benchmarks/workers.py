@@ -4,38 +4,42 @@
 
 Table 3.4's orthogonal setup (200 individuals, 1024-codon genotypes, 10 training episodes
 each) for a few generations. Because every draw is keyed by (seed, generation, individual)
-both runs compute exactly the same search (asserted); the script reports the wall-time
-ratio, the median over ``--repeats``, and writes ``benchmarks/results/workers.json``.
+both runs compute exactly the same search (asserted on the best policy and on every log
+column but the times); the script reports the wall-time ratio, the median over
+``--repeats``, and writes ``workers.json`` under ``runs/benchmarks/results/`` (or the
+tracked ``benchmarks/results/`` with ``--write``). Each run is ``dtcc evolve … --quiet`` in a
+subprocess; the time compared is the search's, the last ``seconds`` of its ``log.csv``
+(the final test and simplification after it are the same work for both worker counts).
 """
 
 from __future__ import annotations
 
 import argparse
+import csv
 import json
 import statistics
 import tempfile
-import time
-from dataclasses import replace
 from pathlib import Path
 
-from dtcc.config import load
-from dtcc.evolve import evolve
-from dtcc.workspace import RunDir
+from results_io import add_write_flag, dtcc_evolve, save
 
 CONFIG = Path(__file__).resolve().parent.parent / "examples" / "cartpole_orthogonal.toml"
 
 
 def timed_run(generations: int, workers: int, seed: int) -> tuple[float, dict[str, object]]:
-    config = load(CONFIG)
+    """One run with ``workers`` processes: its seconds, and what must not depend on them."""
     with tempfile.TemporaryDirectory() as tmp:
-        run = replace(config.run, generations=generations, workers=workers, seed=seed,
-                      out=str(Path(tmp) / "run"))
-        start = time.perf_counter()
-        outcome = evolve(replace(config, run=run), RunDir(run.out))
-        seconds = time.perf_counter() - start
-    assert outcome.best is not None
-    steps = sum(r.env_steps for r in outcome.rows)
-    return seconds, {"best": outcome.best.fitness, "phenotype": outcome.best.phenotype,
+        out = Path(tmp) / "run"
+        dtcc_evolve(CONFIG, seed, out, "--generations", str(generations),
+                    "--workers", str(workers))
+        best = json.loads((out / "best.policy.json").read_text())
+        with (out / "log.csv").open(newline="") as handle:
+            rows = list(csv.DictReader(handle))
+    seconds = float(rows[-1]["seconds"])
+    log = [{k: v for k, v in row.items() if k != "seconds"} for row in rows]
+    steps = sum(int(float(row.get("env_steps") or 0)) for row in log)
+    return seconds, {"metrics": best["metrics"],
+                     "phenotype": best["provenance"].get("phenotype"), "log": log,
                      "env_steps": steps}
 
 
@@ -44,6 +48,7 @@ def main() -> None:
     parser.add_argument("--generations", type=int, default=5)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--seed", type=int, default=0)
+    add_write_flag(parser)
     args = parser.parse_args()
     ratios, one, two = [], [], []
     for _ in range(args.repeats):
@@ -59,8 +64,7 @@ def main() -> None:
               "repeats": args.repeats, "seconds_1": statistics.median(one),
               "seconds_2": statistics.median(two), "speedup": statistics.median(ratios),
               "env_steps": r1["env_steps"]}
-    out = Path(__file__).parent / "results" / "workers.json"
-    out.write_text(json.dumps(result, indent=2) + "\n")
+    save("workers.json", result, args.write)
     print(f"speedup={result['speedup']:.2f}")
 
 

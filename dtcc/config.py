@@ -70,6 +70,8 @@ class FitnessConfig:
     early_stopping: int = 0
     """Δ_e: compare means of consecutive windows of this many episodes and stop when the
     newer is lower (chapter 3.2, LunarLander); 0 disables it."""
+    early_stopping_score: Literal["all", "window"] = "all"
+    """With early stopping, the fitness: mean of all episodes (Algorithm 3) or last window."""
 
     def __post_init__(self) -> None:
         _at_least("fitness.episodes", self.episodes, 1)
@@ -249,11 +251,23 @@ def _toml_value(value: Any) -> str:
     if isinstance(value, int | float):
         return repr(value)
     if isinstance(value, str):
-        escaped = value.replace("\\", "\\\\").replace('"', '\\"')
-        return f'"{escaped}"'
+        return _toml_string(value)
     if isinstance(value, tuple | list):
         return "[" + ", ".join(_toml_value(v) for v in value) + "]"
     raise TypeError(f"cannot write {value!r} to TOML")
+
+
+def _toml_string(text: str) -> str:
+    """A TOML basic string: quotes, backslashes and control characters escaped."""
+    out = []
+    for ch in text:
+        if ch in '"\\':
+            out.append("\\" + ch)
+        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
+            out.append(f"\\u{ord(ch):04x}")
+        else:
+            out.append(ch)
+    return '"' + "".join(out) + '"'
 
 
 def dump_toml(config: RunConfig) -> str:

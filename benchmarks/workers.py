@@ -63,7 +63,8 @@ def main() -> None:
     result = {"config": str(CONFIG.name), "generations": args.generations,
               "repeats": args.repeats, "seconds_1": statistics.median(one),
               "seconds_2": statistics.median(two), "speedup": statistics.median(ratios),
-              "env_steps": r1["env_steps"]}
+              "env_steps": r1["env_steps"], "seconds_1_runs": one, "seconds_2_runs": two,
+              "speedup_runs": ratios}
     save("workers.json", result, args.write)
     print(f"speedup={result['speedup']:.2f}")
 

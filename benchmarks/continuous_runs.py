@@ -24,7 +24,15 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
-from results_io import add_write_flag, dtcc_evolve, provenance, read_results, read_run, save
+from results_io import (
+    add_write_flag,
+    command,
+    dtcc_evolve,
+    provenance,
+    read_results,
+    read_run,
+    save,
+)
 
 # Table 4.3 (10 runs, full scale): score mean, std, best, worst; M mean, std, best, worst.
 TABLE_4_3 = {
@@ -62,7 +70,7 @@ def summarise(config_path: Path, rows: list[dict[str, Any]]) -> dict[str, Any]:
         return statistics.fmean(values), statistics.pstdev(values)
 
     return {
-        "config": str(config_path), "env": config["task"]["env"],
+        "config": str(config_path), "command": command(), "env": config["task"]["env"],
         "grammar": config["grammar"]["path"], "population": config["ge"].get("n_p"),
         "coevo": coevo,
         "runs": rows,
@@ -96,9 +104,8 @@ def main() -> None:
         print(json.dumps(rows[-1]), flush=True)
     summary = summarise(args.config, rows)
     results = read_results("continuous.json", args.write)
-    results.pop("provenance", None)  # each task's summary carries its own
-    results[summary["env"]] = summary
-    save("continuous.json", results, args.write)
+    results[summary["env"]] = summary  # each task's summary carries its own provenance
+    save("continuous.json", results, args.write, stamp=False)
     (mean, std), (m_mean, m_std) = summary["test_mean_over_seeds"], summary["M_over_seeds"]
     sm, ss = summary["M_simplified_over_seeds"]
     print(f"{summary['env']}: test {mean:.2f} ± {std:.2f} over {len(rows)} seeds, "

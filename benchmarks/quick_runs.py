@@ -19,13 +19,12 @@ from __future__ import annotations
 import argparse
 import json
 import statistics
-import sys
 import tempfile
 import tomllib
 from pathlib import Path
 from typing import Any
 
-from results_io import add_write_flag, dtcc_evolve, provenance, read_run, save
+from results_io import add_write_flag, command, dtcc_evolve, provenance, read_run, save
 
 # Table 3.7 (10 runs each): mean/std of the best solutions' training and test scores.
 TABLE_3_7 = {
@@ -49,14 +48,14 @@ def results_name(config: Path) -> str:
     return f"quick_{config.stem}.json" if config.parent.name == "quick" else f"{config.stem}.json"
 
 
-def summarise(config: Path, rows: list[dict[str, Any]], command: str) -> dict[str, Any]:
+def summarise(config: Path, rows: list[dict[str, Any]]) -> dict[str, Any]:
     """Mean ± std over seeds (population std of the seeds' test means) beside Table 3.7."""
     raw = tomllib.loads(config.read_text())
     env, grammar = raw["task"]["env"], raw["grammar"]["path"]
     kind = "oblique" if "oblique" in grammar else "orthogonal"
     tests = [float(r["test_mean"]) for r in rows]
     return {
-        "config": str(config), "command": command, "env": env, "grammar": grammar,
+        "config": str(config), "command": command(), "env": env, "grammar": grammar,
         "population": raw["ge"].get("n_p"), "generations": raw["run"].get("generations"),
         "runs": rows,
         "test_mean_over_seeds": statistics.fmean(tests),
@@ -83,8 +82,7 @@ def main(argv: list[str] | None = None) -> None:
         for seed in args.seeds:
             rows.append(run_seed(args.config, seed, args.workers, Path(tmp) / f"s{seed}"))
             print(json.dumps(rows[-1]), flush=True)
-    command = " ".join(["python", "benchmarks/quick_runs.py", *(argv or sys.argv[1:])])
-    summary = summarise(args.config, rows, command)
+    summary = summarise(args.config, rows)
     save(results_name(args.config), summary, args.write)
     print(f"{summary['env']} {summary['grammar']}: test {summary['test_mean_over_seeds']:.2f}"
           f" ± {summary['test_std_over_seeds']:.2f} over {len(rows)} seeds, "

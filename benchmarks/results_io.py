@@ -59,15 +59,26 @@ def provenance() -> dict[str, Any]:
             "cpus": os.cpu_count()}
 
 
-def save(name: str, data: dict[str, Any], write: bool, path: Path | None = None) -> Path:
-    """Write ``data`` (plus ``provenance``) atomically; print and return where it went.
+def command() -> str:
+    """The command line that made these results, as the README shows it (no ``--write``)."""
+    script = Path(sys.argv[0]).resolve()
+    shown = script.relative_to(ROOT) if script.is_relative_to(ROOT) else script
+    return " ".join(["python", str(shown), *(a for a in sys.argv[1:] if a != "--write")])
 
-    ``path`` (a benchmark's ``--out``) overrides where ``write`` says.
+
+def save(name: str, data: dict[str, Any], write: bool, path: Path | None = None,
+         stamp: bool = True) -> Path:
+    """Write ``data`` (plus ``command`` and ``provenance``) atomically; print where it went.
+
+    ``path`` (a benchmark's ``--out``) overrides where ``write`` says; ``stamp=False`` for a
+    file whose parts carry their own command and provenance.
     """
     path = results_path(name, write) if path is None else path
     path.parent.mkdir(parents=True, exist_ok=True)
     body = dict(data)
-    body.setdefault("provenance", provenance())
+    if stamp:
+        body.setdefault("command", command())
+        body.setdefault("provenance", provenance())
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     with os.fdopen(fd, "w", encoding="utf-8") as handle:
         json.dump(body, handle, indent=2)

@@ -74,6 +74,10 @@ class Policy:
             "provenance": dict(self.provenance),
         }
 
+    def leaf_actions(self) -> dict[int, int]:
+        """The action (or slot) each leaf's table records: what a ``Learned()`` leaf does."""
+        return {k: s.action for k, s in self.leaves.items() if s.action is not None}
+
     def with_tree(self, program: Program, **provenance: Any) -> Policy:
         """A copy with a rewritten program whose structural metrics are recomputed."""
         kept = {leaf.id: self.leaves.get(leaf.id, LeafStats()) for leaf in leaves(program.tree)}

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from pathlib import Path
 
 import numpy as np
 
@@ -19,10 +20,15 @@ from dtcc.ir.walk import depth, leaves, splits
 from dtcc.metrics import complexity
 from dtcc.passes import algebra, deadcode, merge, visits
 from dtcc.policy import LeafStats, Policy
+from dtcc.rl import resolve_leaves
 from dtcc.scoring import TEST_SPAWN_KEY, test_policy
 from dtcc.tasks import TaskSpec
+from dtcc.tasks.tabular import Problem
 
-__all__ = ["Figures", "Simplified", "proof_bounds", "simplify"]
+__all__ = ["Figures", "Simplified", "proof_bounds", "simplify", "simplify_table"]
+
+PROVEN = ("algebra", "deadcode", "merge")
+"""The passes that keep every decision, in the order they run."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -73,17 +79,32 @@ def proof_bounds(policy: Policy, task: TaskSpec) -> list[tuple[float, float]]:
     return mapped
 
 
-def _proven(tree: Tree, bounds: list[tuple[float, float]]) -> Tree:
+def _proven(tree: Tree, bounds: list[tuple[float, float]] | None) -> Tree:
     return merge(deadcode(algebra(tree), bounds))
+
+
+def resolved(policy: Policy) -> Policy:
+    """The policy with every ``Learned()`` leaf fixed to the action its leaf table records.
+
+    The passes must see fixed actions: two learned leaves look alike to ``merge`` even when
+    Q-learning gave them different actions. ``dtcc compile`` resolves the same way.
+
+    Raises:
+        DtccError: a learned leaf whose table entry records no action.
+    """
+    continuous = policy.program.outputs.kind == "continuous"
+    tree = resolve_leaves(policy.program.tree, policy.leaf_actions(), slots=continuous)
+    return replace(policy, program=replace(policy.program, tree=tree))
 
 
 def simplify(policy: Policy, task: TaskSpec, episodes: int = 100, seed: int = 0,
              proof_only: bool = False) -> Simplified:
     """Run the passes on a resolved policy and re-test it on the same test episodes."""
+    policy = resolved(policy)
     tree = policy.program.tree
     before_test = test_policy(policy, task, episodes, seed)
     proven = _proven(tree, proof_bounds(policy, task))
-    names = ["algebra", "deadcode", "merge"]
+    names = list(PROVEN)
     final = proven
     if not proof_only:
         test_seed = np.random.SeedSequence(seed, spawn_key=TEST_SPAWN_KEY)
@@ -100,7 +121,7 @@ def simplify(policy: Policy, task: TaskSpec, episodes: int = 100, seed: int = 0,
     shares = _coverage(after_test.leaf_visits)
     table = {leaf.id: LeafStats(action=_action(leaf.output), coverage=shares.get(leaf.id, 0.0))
              for leaf in leaves(final)}
-    done = tuple(policy.provenance.get("passes", [])) + tuple(names)
+    done = tuple(policy.provenance.get("passes") or ()) + tuple(names)
     result = draft.with_tree(program, passes=list(done))
     metrics = {**result.metrics, "test_mean": after_test.mean, "test_std": after_test.std,
                "test_episodes": len(after_test.returns), "solved": after_test.solved,
@@ -120,3 +141,50 @@ def _action(output: object) -> int | None:
 def _coverage(counts: dict[int, int]) -> dict[int, float]:
     total = sum(counts.values()) or 1
     return {leaf: n / total for leaf, n in counts.items()}
+
+
+def simplify_table(policy: Policy, data: str | Path | None = None) -> Simplified:
+    """The proven passes on a tabular policy; no environment, so no visit pruning.
+
+    The passes keep every decision, so the policy's held-out scores stay exact. Leaves are
+    renumbered, so the per-leaf training row counts cannot be carried over: the leaf table
+    keeps each leaf's class only. With ``data`` (a CSV table), the tree is scored before and
+    after on every row (``Figures.test_mean``: accuracy, or MSE for regression) and every
+    row's decision is checked to be unchanged.
+    """
+    policy = resolved(policy)
+    tree = policy.program.tree
+    final = _proven(tree, None)
+    program = replace(policy.program, tree=final)
+    table = {leaf.id: LeafStats(action=_action(leaf.output)) for leaf in leaves(final)}
+    done = tuple(policy.provenance.get("passes") or ()) + PROVEN
+    result = replace(policy.with_tree(program, passes=list(done)), leaves=table)
+    before = after = None
+    if data is not None:
+        before, after = _table_score(policy, data), _table_score(result, data)
+        _same_decisions(policy, result, data)
+    return Simplified(result, Figures.of(tree, before), Figures.of(final, after),
+                      len(splits(tree)) - len(splits(final)), 0, done)
+
+
+def _table_score(policy: Policy, data: str | Path) -> float | None:
+    from dtcc.tabular import score_policy
+
+    scores = score_policy(policy, data)
+    value = scores.get("accuracy", scores.get("mse"))
+    return float(value) if isinstance(value, float) and math.isfinite(value) else None
+
+
+def _same_decisions(old: Policy, new: Policy, data: str | Path) -> None:
+    """Every row of ``data`` gets the same output from both trees (else a dtcc bug)."""
+    from dtcc.tabular.data import read_csv
+    from dtcc.tabular.vector import predict, program_leaf_ids
+
+    program = old.program
+    features = [spec.label or spec.name for spec in program.inputs]
+    problem: Problem = "regression" if program.outputs.kind == "regression" else "classification"
+    rows = read_csv(data, program.task_id.rpartition(":")[2], features, "", problem).x
+    before = predict(program.tree, program_leaf_ids(program, rows))
+    after = predict(new.program.tree, program_leaf_ids(new.program, rows))
+    if not np.array_equal(before, after):
+        raise AssertionError("a proven pass changed a decision on the table (a dtcc bug)")

@@ -10,8 +10,9 @@ from rich.table import Table
 
 from dtcc.errors import ConfigError
 from dtcc.policy import load
-from dtcc.simplify import Figures, Simplified, simplify
-from dtcc.tasks import get_task
+from dtcc.scoring import policy_task
+from dtcc.simplify import Figures, Simplified, simplify, simplify_table
+from dtcc.validate import check_int
 
 __all__ = ["register", "removals", "report"]
 
@@ -44,18 +45,34 @@ def removals(result: Simplified) -> str:
             f"{result.empirical_removed} empirical (never visited in the test episodes)")
 
 
+_DATA_HELP = ("CSV table, for tabular policies: score before and after on every row "
+              "(training rows included) and check that no decision changed.")
+
+
 def _simplify(
     policy_path: Path = typer.Argument(..., metavar="POLICY", help="A *.policy.json file."),
     out: Path = typer.Option(..., "-o", "--out", help="Where to write the simplified policy."),
     episodes: int = typer.Option(100, "--episodes", help="Test episodes for visits and scores."),
-    seed: int = typer.Option(0, "--seed", help="Seed of the test episode stream."),
+    seed: int = typer.Option(0, "--seed", help="Seed of the test episode stream (>= 0)."),
     proof_only: bool = typer.Option(False, "--proof-only", help="Only the proven passes."),
+    data: Path | None = typer.Option(None, "--data", help=_DATA_HELP),
 ) -> None:
-    """Simplify a policy: proven rewrites, then (unless --proof-only) visit pruning."""
-    if episodes < 1:
-        raise ConfigError("dtcc simplify", "--episodes must be >= 1")
+    """Simplify a policy: proven rewrites, then (unless --proof-only) visit pruning.
+
+    A tabular policy has no environment to count visits in: it gets the proven passes only
+    (which keep every decision, so its held-out scores stay exact); --data scores it.
+    """
+    check_int("--episodes", episodes, 1)
+    check_int("--seed", seed, 0)
     policy = load(policy_path)
-    result = simplify(policy, get_task(policy.program.task_id), episodes, seed, proof_only)
+    if policy.program.task_kind == "tabular":
+        result = simplify_table(policy, data)
+    elif data is not None:
+        raise ConfigError("--data", "applies to tabular policies; this one runs episodes in "
+                                    f"{policy.program.task_id}")
+    else:
+        result = simplify(policy, policy_task(policy, "dtcc simplify"), episodes, seed,
+                          proof_only)
     result.policy.save(out)
     console = Console()
     console.print(report(result))

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 from dtcc.errors import ConfigError
+from dtcc.validate import check_int, check_number
 
 __all__ = ["CoevoParams"]
 
@@ -27,17 +27,17 @@ class CoevoParams:
     n_pairs: int = 200
     """n_pairs: random (tree, action set) pairs per generation before the extra pairs that
     give every individual at least one (Algorithm 4)."""
+    clip: bool = False
+    """Clip sampled sets to the action bounds before use and re-estimation (dtcc's variant);
+    false = UMDA_c^G as in chapter 4.2.2: raw samples, the environment clips what it gets."""
 
     def __post_init__(self) -> None:
-        for name, low in (("n_actions", 1), ("population", 1), ("selection", 1),
-                          ("n_pairs", 1)):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or value < low:
-                raise ConfigError(f"coevo.{name}", f"must be an integer >= {low}, got {value!r}")
+        for name in ("n_actions", "population", "selection", "n_pairs"):
+            check_int(f"coevo.{name}", getattr(self, name), low=1)
         if self.selection > self.population:
             raise ConfigError("coevo.selection", f"must be <= coevo.population "
                               f"({self.population}), got {self.selection}")
-        if not math.isfinite(self.init_mean):
-            raise ConfigError("coevo.init_mean", f"must be finite, got {self.init_mean}")
-        if not (math.isfinite(self.init_std) and self.init_std >= 0.0):
-            raise ConfigError("coevo.init_std", f"must be finite and >= 0, got {self.init_std}")
+        check_number("coevo.init_mean", self.init_mean)
+        check_number("coevo.init_std", self.init_std, low=0.0)
+        if not isinstance(self.clip, bool):
+            raise ConfigError("coevo.clip", f"must be true or false, got {self.clip!r}")

@@ -2,10 +2,13 @@
 
 An individual is an ``n_a × s_a`` array: ``n_a`` slots, each a continuous action of the
 task's ``s_a`` components. Every component has its own normal marginal: ``ask`` samples the
-population from the product of the marginals (clipped to the task's action bounds, as the
-environment would clip them anyway, so the stored sets are the actions actually taken);
-``tell`` ranks the population and re-estimates each marginal's mean and standard deviation
-by maximum likelihood from the best ``k`` (the ``1/k`` variance, as in the thesis).
+population from the product of the marginals; ``tell`` ranks the population and
+re-estimates each marginal's mean and standard deviation by maximum likelihood from the
+best ``k`` (the ``1/k`` variance), exactly as chapter 4.2.2 states UMDA_c^G: the samples are
+used raw and the environment clips the actions it receives. ``CoevoParams.clip`` is dtcc's
+variant: samples are clipped to the task's action bounds first, so the stored sets are the
+actions actually taken — but the marginals are then re-estimated from clipped values, which
+piles mass on the bounds and shrinks the standard deviation there.
 
 Like ``GrammaticalEvolution`` the object holds no random generator: the caller passes one
 per generation, spawned from the run's ``SeedSequence``, so the JSON :meth:`state` is all a
@@ -32,11 +35,11 @@ Array = NDArray[np.float64]
 
 
 class UMDA:
-    """Univariate marginal Gaussian EDA over action sets, clipped to per-component bounds.
+    """Univariate marginal Gaussian EDA over action sets (optionally clipped to bounds).
 
     Attributes:
         history: One ``(mean, std)`` pair of ``n_a × s_a`` nested lists per generation asked
-            so far, over the clipped population sampled in it (Figures 4.5–4.6 plot these).
+            so far, over the population sampled in it (Figures 4.5–4.6 plot these).
     """
 
     def __init__(self, params: CoevoParams, bounds: Sequence[tuple[float, float]]) -> None:
@@ -78,7 +81,9 @@ class UMDA:
         if self._pending is not None:
             raise DtccError("umda", "ask called twice without tell")
         size = (self.params.population, *self.shape)
-        population = np.clip(rng.normal(self.mean, self.std, size=size), self.low, self.high)
+        population = rng.normal(self.mean, self.std, size=size)
+        if self.params.clip:
+            population = np.clip(population, self.low, self.high)
         self._pending = population
         self.history.append((population.mean(axis=0).tolist(), population.std(axis=0).tolist()))
         return [tuple(tuple(row) for row in individual) for individual in population.tolist()]

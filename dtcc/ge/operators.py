@@ -35,6 +35,7 @@ __all__ = [
     "no_crossover",
     "one_point",
     "replace_generation",
+    "replace_pairs",
     "replace_parents",
     "resolve",
     "tournament",
@@ -214,7 +215,46 @@ def replace_parents(
     offspring_fitness: Fitness,
     protected: Mask,
 ) -> tuple[Population, Fitness]:
-    """The thesis replacement: a parent's slot goes only to a strictly better offspring.
+    """The thesis replacement: an offspring takes *its own* parent's slot if strictly better.
+
+    Chapter 3.2: "a parent is replaced if and only if at least one of its offspring performs
+    better than it". Offspring ``i`` was bred from the parent in slot ``parents[i]`` (with
+    ``p_x = 0`` it is that parent's mutated copy; after one-point crossover it carries that
+    parent's head), so it challenges that slot and no other; the thesis code, too, only ever
+    compared an offspring with its first recorded parent (``np.argmin`` of a ``map`` object
+    is always 0). Offspring are settled in order ``i = 0, 1, …``, each against the slot's
+    *current* occupant, so a parent selected several times ends up holding the best of its
+    offspring that beat it. Equal fitness never replaces; a protected (elite) slot is never
+    challenged. Hence no slot's fitness ever decreases, nor the population's best.
+
+    Args:
+        population: Current genotypes (not modified).
+        fitness: Their fitness (not modified).
+        parents: Slot of each offspring's own parent.
+        offspring: Evaluated offspring, row ``i`` bred from slot ``parents[i]``.
+        offspring_fitness: Their fitness.
+        protected: Slots that must not change (elites).
+
+    Returns:
+        New ``(population, fitness)`` arrays.
+    """
+    new_population, new_fitness = population.copy(), fitness.copy()
+    for child, slot in enumerate(parents.tolist()):
+        if not protected[slot] and offspring_fitness[child] > new_fitness[slot]:
+            new_population[slot] = offspring[child]
+            new_fitness[slot] = offspring_fitness[child]
+    return new_population, new_fitness
+
+
+def replace_pairs(
+    population: Population,
+    fitness: Fitness,
+    parents: Indices,
+    offspring: Population,
+    offspring_fitness: Fitness,
+    protected: Mask,
+) -> tuple[Population, Fitness]:
+    """The pairwise variant: a crossover pair's best offspring challenges its worst parent.
 
     Offspring ``2k`` and ``2k+1`` were bred from the parents in slots ``parents[2k]`` and
     ``parents[2k+1]``; pairs are settled in order ``k = 0, 1, …``, each against the slots'
@@ -226,8 +266,9 @@ def replace_parents(
     (elite) slot is not challenged, so the pair's best offspring goes for the other parent.
     Hence no slot's fitness ever decreases, nor the population's best.
 
-    Unlike the thesis code, where every offspring was compared with its *first* parent only
-    (``np.argmin`` of a ``map`` object is always 0), the worst parent is really found.
+    Unlike the thesis (:func:`replace_parents`), where every offspring challenges its own
+    parent only, the pair's worst parent is really found, so with ``p_x = 0`` offspring
+    ``2k`` can take slot ``parents[2k+1]``; it is the config's ``replacement = "pairs"``.
 
     Args:
         population: Current genotypes (not modified).
@@ -301,9 +342,10 @@ MUTATION: Mapping[str, MutationOp] = {"uniform": uniform_mutation}
 
 REPLACEMENT: Mapping[str, ReplacementOp] = {
     "parents": replace_parents,
+    "pairs": replace_pairs,
     "generational": replace_generation,
 }
-"""Replacement operators by config name."""
+"""Replacement operators by config name; ``parents`` is the thesis'."""
 
 Kind: TypeAlias = Literal["selection", "crossover", "mutation", "replacement"]
 _REGISTRIES: Mapping[str, Mapping[str, object]] = {

@@ -36,6 +36,7 @@ from numpy.typing import NDArray
 from dtcc.errors import ConfigError
 from dtcc.ge.genotype import Genotype, Population, as_population, random_population
 from dtcc.ge.operators import CROSSOVER, MUTATION, REPLACEMENT, SELECTION, elite_mask, resolve
+from dtcc.validate import check_int, check_probability
 
 __all__ = ["STATE_FORMAT", "GEParams", "GrammaticalEvolution"]
 
@@ -77,7 +78,7 @@ class GEParams:
     mutation: str = "uniform"
     """Mutation operator name, a key of ``dtcc.ge.MUTATION``."""
     replacement: str = "parents"
-    """Replacement operator name, a key of ``dtcc.ge.REPLACEMENT``; ``parents`` is the thesis'."""
+    """Replacement name (``dtcc.ge.REPLACEMENT``): ``parents`` is the thesis' (own parent)."""
 
     # Why codon_max = 40 000: the thesis code draws codons in [0, 40 000] (we use the
     # half-open [0, 40 000)), and the largest production list of the thesis grammars is
@@ -87,13 +88,13 @@ class GEParams:
 
     def __post_init__(self) -> None:
         """Reject out-of-range values and unknown operator names with a ``ConfigError``."""
-        _check_int("n_p", self.n_p, low=2)
-        _check_int("genotype_length", self.genotype_length, low=1)
-        _check_int("codon_max", self.codon_max, low=2, high=2**62)
+        check_int("ge.n_p", self.n_p, low=2)
+        check_int("ge.genotype_length", self.genotype_length, low=1)
+        check_int("ge.codon_max", self.codon_max, low=2, high=2**62)
         for name in ("p_x", "p_m", "p_c"):
-            _check_probability(name, getattr(self, name))
-        _check_int("tournament", self.tournament, low=1, high=self.n_p)
-        _check_int("elitism", self.elitism, low=0, high=self.n_p - 1)
+            check_probability(f"ge.{name}", getattr(self, name))
+        check_int("ge.tournament", self.tournament, low=1, high=self.n_p)
+        check_int("ge.elitism", self.elitism, low=0, high=self.n_p - 1)
         for kind, registry in (
             ("selection", SELECTION),
             ("crossover", CROSSOVER),
@@ -104,21 +105,6 @@ class GEParams:
             if not isinstance(name, str) or name not in registry:
                 known = ", ".join(sorted(registry))
                 raise ConfigError(f"ge.{kind}", f"unknown {kind} {name!r} (known: {known})")
-
-
-def _check_int(name: str, value: object, low: int, high: int | None = None) -> None:
-    if not isinstance(value, int) or isinstance(value, bool):
-        raise ConfigError(f"ge.{name}", f"must be an integer, got {value!r}")
-    if value < low or (high is not None and value > high):
-        bound = f">= {low}" if high is None else f"in [{low}, {high}]"
-        raise ConfigError(f"ge.{name}", f"must be {bound}, got {value}")
-
-
-def _check_probability(name: str, value: object) -> None:
-    if not isinstance(value, int | float) or isinstance(value, bool):
-        raise ConfigError(f"ge.{name}", f"must be a number, got {value!r}")
-    if not 0.0 <= value <= 1.0:  # also rejects NaN
-        raise ConfigError(f"ge.{name}", f"must be a probability in [0, 1], got {value}")
 
 
 class GrammaticalEvolution:

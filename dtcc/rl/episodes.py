@@ -67,7 +67,9 @@ def learning_episode(step: EnvStep, first_obs: Any, tree: TreeFn, tables: LeafTa
     q, visits, gamma = tables.q, tables.visits, params.discount
     auto = params.learning_rate == "auto"
     alpha = 0.0 if auto else float(params.learning_rate)
+    offset = params.visit_offset
     stop_bootstrap = not params.always_bootstrap
+    random_ties = params.ties == "random"
     decay = params.epsilon_decay if params.decay_per == "step" else 1.0
     n_actions = len(q[0])
     buffer, position, size = uniforms.buffer, uniforms.position, len(uniforms.buffer)
@@ -84,7 +86,12 @@ def learning_episode(step: EnvStep, first_obs: Any, tree: TreeFn, tables: LeafTa
             if u < epsilon:
                 action = min(int(u / epsilon * n_actions), n_actions - 1)
             else:
-                action = row.index(max(row))
+                top = max(row)
+                action = row.index(top)
+                if random_ties and row.count(top) > 1:
+                    best = [i for i, v in enumerate(row) if v == top]
+                    pick = int((u - epsilon) / (1.0 - epsilon) * len(best))
+                    action = best[min(pick, len(best) - 1)]
         obs, reward, terminated, truncated, _ = step(action)
         total += reward
         steps += 1
@@ -95,7 +102,7 @@ def learning_episode(step: EnvStep, first_obs: Any, tree: TreeFn, tables: LeafTa
             target = reward
         else:
             target = reward + gamma * max(q[nxt])
-        row[action] += (1.0 / n if auto else alpha) * (target - row[action])
+        row[action] += (1.0 / (n + offset) if auto else alpha) * (target - row[action])
         epsilon *= decay
         if terminated or truncated:
             break

@@ -35,6 +35,7 @@ from dtcc.rl.episodes import (
 )
 from dtcc.rl.qlearning import LeafTables, QParams, UniformStream, epsilon_at, greedy
 from dtcc.tasks import TaskSpec, feature_stage
+from dtcc.validate import check_choice, check_int
 
 __all__ = ["INVALID_FITNESS", "ActionTable", "EarlyStopping", "Evaluator", "TestResult",
            "TrainResult", "evaluate_greedy", "resolve_leaves", "train"]
@@ -51,21 +52,19 @@ class EarlyStopping:
     """Stop training once learning stalls (thesis 3.2, LunarLander: Δ_e = 30).
 
     After every Δ_e episodes except the first Δ_e, the mean return of the last Δ_e episodes
-    is compared with the mean of the Δ_e before them; if it is lower, training stops.
+    is compared with the mean of the Δ_e before them; if it is lower, training stops. The
+    fitness is then the mean of all episodes run, as Algorithm 3 returns ``mean(scores)``;
+    ``score = "window"`` scores the last window only (the thesis' LunarLander code did).
     """
 
     delta: int = 30
     """Δ_e, the window in episodes."""
-    score: Literal["window", "all"] = "window"
-    """Fitness when stopping is on: mean of the last window (the original code) or of all."""
+    score: Literal["all", "window"] = "all"
+    """Fitness when stopping is on: mean of all episodes (Algorithm 3) or of the last window."""
 
     def __post_init__(self) -> None:
-        if isinstance(self.delta, bool) or not isinstance(self.delta, int) or self.delta < 1:
-            raise ConfigError("early_stopping.delta",
-                              f"must be an integer >= 1, got {self.delta!r}")
-        if self.score not in ("window", "all"):
-            raise ConfigError("early_stopping.score",
-                              f"must be 'window' or 'all', got {self.score!r}")
+        check_int("early_stopping.delta", self.delta, low=1)
+        check_choice("early_stopping.score", self.score, ("all", "window"))
 
     def should_stop(self, returns: Sequence[float]) -> bool:
         """Whether training stops after these returns (checked at 2Δ, 3Δ, … episodes)."""
@@ -80,7 +79,7 @@ class TrainResult:
     """What training a tree produced: its fitness and the learned leaf tables."""
 
     fitness: float
-    """The fitness: mean training return (or the last window's, with early stopping)."""
+    """The fitness: mean training return (the last window's with ``score = "window"``)."""
     returns: tuple[float, ...]
     """Return of every training episode, learning on, in order."""
     q: tuple[tuple[float, ...], ...]

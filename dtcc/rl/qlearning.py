@@ -5,27 +5,35 @@ stands in for the state: ``T(s, a) += α [r + γ max_a' T(s', a') − T(s, a)]``
 here is plain Python lists and floats: the tables are tiny (leaves × actions) and are read
 and written once per environment step, where numpy's per-call overhead would dominate.
 
-Conventions (the same in the fast episode loop and the reference functions below):
+Conventions (the same in the fast episode loop and the reference functions below). The
+defaults are the thesis' method (Algorithm 3, eq. 3.1–3.2 and its code); each departure
+from it is a named ``QParams`` option:
 
-* Argmax ties go to the lowest action index (``row.index(max(row))``), so greedy choices
-  are deterministic; the original code broke ties at random.
 * One uniform ``u`` is drawn per decision. ``u < ε`` explores with action
   ``floor(u / ε · n_actions)`` — conditional on exploring, ``u / ε`` is again uniform — so
-  one draw decides both, and draws come in pre-drawn batches from the passed Generator.
-* A terminated transition does not bootstrap (the episode's value ends there); a truncated
-  one (time limit) does, from the real next state. ``always_bootstrap`` reproduces the
-  original code, which bootstrapped from every final state.
+  one draw decides both, and draws come in pre-drawn batches from the episode's Generator.
+* Argmax ties (``ties = "random"``, the thesis code's ``np.random.choice`` among the
+  maxima): conditional on exploiting, ``(u − ε) / (1 − ε)`` is uniform too and picks the
+  tied action, so breaking ties costs no extra draw and the stream stays the seed's alone.
+  ``ties = "first"`` gives them to the lowest index.
+* Every transition bootstraps (``always_bootstrap``, Algorithm 3 line 13, whose loop has no
+  terminal case; the thesis code also updated from the final state). Off, a terminated
+  transition's target is its reward alone; a truncated one (time limit) still bootstraps.
+* ``learning_rate = "auto"``: α = 1 / (v + ``visit_offset``), v the pair's updates including
+  this one. The thesis code's counter starts at 1 and counts the choice before the update,
+  so its first update has α = 1/2 and keeps half of Q0 (offset 1); offset 0 is the
+  textbook sample average, whose first update overwrites Q0.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Final, Literal
 
 import numpy as np
 
 from dtcc.errors import ConfigError
+from dtcc.validate import check_choice, check_int, check_number, check_probability
 
 __all__ = ["LeafTables", "QParams", "UniformStream", "epsilon_at", "greedy", "select", "update"]
 
@@ -50,28 +58,38 @@ class QParams:
     """Lower end of the uniform initialisation of Q (Table 3.4: U(-1, 1))."""
     q_high: float = 1.0
     """Upper end of the initialisation; equal to ``q_low`` for a constant (Table 3.6: 0)."""
-    always_bootstrap: bool = False
-    """Bootstrap even from terminal states, as the thesis' original code did."""
+    always_bootstrap: bool = True
+    """Bootstrap from terminal states too (Algorithm 3, the thesis); false: reward alone."""
+    ties: Literal["random", "first"] = "random"
+    """Argmax ties: "random" among the maxima (the thesis code) or "first" (lowest index)."""
+    visit_offset: int = 1
+    """With "auto", α = 1/(v + offset): 1 = the thesis code (first α = 1/2), 0 = textbook 1/v."""
 
     def __post_init__(self) -> None:
-        if not 0.0 <= self.epsilon <= 1.0:
-            raise ConfigError("qlearning.epsilon", f"must lie in [0, 1], got {self.epsilon}")
-        if not 0.0 < self.epsilon_decay <= 1.0:
-            raise ConfigError("qlearning.epsilon_decay",
-                              f"must lie in (0, 1], got {self.epsilon_decay}")
-        if self.decay_per not in ("episode", "step"):
-            raise ConfigError("qlearning.decay_per",
-                              f"must be 'episode' or 'step', got {self.decay_per!r}")
+        check_probability("qlearning.epsilon", self.epsilon)
+        check_number("qlearning.epsilon_decay", self.epsilon_decay, 0.0, 1.0)
+        if self.epsilon_decay == 0.0:
+            raise ConfigError("qlearning.epsilon_decay", "must lie in (0, 1], got 0")
+        check_choice("qlearning.decay_per", self.decay_per, ("episode", "step"))
         lr = self.learning_rate
-        if lr != "auto" and (isinstance(lr, str | bool) or not 0.0 < lr <= 1.0):
-            raise ConfigError("qlearning.learning_rate",
-                              f"must be 'auto' or a number in (0, 1], got {lr!r}")
-        if not 0.0 <= self.discount <= 1.0:
-            raise ConfigError("qlearning.discount", f"must lie in [0, 1], got {self.discount}")
-        if not (math.isfinite(self.q_low) and math.isfinite(self.q_high)) or (
-                self.q_low > self.q_high):
+        if lr != "auto":
+            if isinstance(lr, str):
+                raise ConfigError("qlearning.learning_rate",
+                                  f"must be 'auto' or a number in (0, 1], got {lr!r}")
+            check_number("qlearning.learning_rate", lr, 0.0, 1.0)
+            if lr == 0.0:
+                raise ConfigError("qlearning.learning_rate",
+                                  "must be 'auto' or a number in (0, 1], got 0")
+        check_probability("qlearning.discount", self.discount)
+        low = check_number("qlearning.q_low", self.q_low)
+        if check_number("qlearning.q_high", self.q_high) < low:
             raise ConfigError("qlearning.q_low",
-                              f"need finite q_low <= q_high, got [{self.q_low}, {self.q_high}]")
+                              f"need q_low <= q_high, got [{self.q_low}, {self.q_high}]")
+        if not isinstance(self.always_bootstrap, bool):
+            raise ConfigError("qlearning.always_bootstrap",
+                              f"must be true or false, got {self.always_bootstrap!r}")
+        check_choice("qlearning.ties", self.ties, ("random", "first"))
+        check_int("qlearning.visit_offset", self.visit_offset, low=0)
 
 
 @dataclass(slots=True)
@@ -131,11 +149,20 @@ def greedy(row: list[float]) -> int:
     return row.index(max(row))
 
 
-def select(row: list[float], epsilon: float, u: float) -> int:
-    """ε-greedy choice (eq. 3.1) decided by one uniform ``u`` in [0, 1)."""
+def select(row: list[float], epsilon: float, u: float,
+           ties: Literal["random", "first"] = "random") -> int:
+    """ε-greedy choice (eq. 3.1) decided by one uniform ``u`` in [0, 1).
+
+    Exploiting (``u >= ε``), a tie among maxima is broken by ``(u − ε) / (1 − ε)``, again
+    uniform in [0, 1), when ``ties`` is "random"; "first" takes the lowest index.
+    """
     if u < epsilon:
         return min(int(u / epsilon * len(row)), len(row) - 1)
-    return greedy(row)
+    top = max(row)
+    if ties == "first" or row.count(top) == 1:
+        return row.index(top)
+    best = [i for i, v in enumerate(row) if v == top]
+    return best[min(int((u - epsilon) / (1.0 - epsilon) * len(best)), len(best) - 1)]
 
 
 def update(tables: LeafTables, leaf: int, action: int, reward: float, next_leaf: int,
@@ -147,6 +174,7 @@ def update(tables: LeafTables, leaf: int, action: int, reward: float, next_leaf:
         target = reward
     else:
         target = reward + params.discount * max(tables.q[next_leaf])
-    lr = 1.0 / counts[action] if params.learning_rate == "auto" else params.learning_rate
+    rate = params.learning_rate
+    lr = 1.0 / (counts[action] + params.visit_offset) if rate == "auto" else rate
     row = tables.q[leaf]
     row[action] += lr * (target - row[action])

@@ -1,4 +1,5 @@
-"""UMDA_c^G: sampling, clipping, maximum-likelihood re-estimation, JSON state."""
+"""UMDA_c^G: sampling (raw as in the thesis, or clipped), maximum-likelihood re-estimation,
+JSON state."""
 
 from __future__ import annotations
 
@@ -12,20 +13,38 @@ from dtcc.errors import ConfigError, DtccError
 
 BOUNDS = ((-1.0, 1.0), (0.0, 2.0))
 PARAMS = CoevoParams(n_actions=3, population=50, selection=5)
+CLIPPED = CoevoParams(n_actions=3, population=50, selection=5, clip=True)
 
 
 def _rng(g: int) -> np.random.Generator:
     return np.random.default_rng(np.random.SeedSequence(9, spawn_key=(3, g)))
 
 
-def test_ask_samples_clipped_sets_of_the_right_shape() -> None:
-    umda = UMDA(PARAMS, BOUNDS)
+def test_ask_with_clip_samples_clipped_sets_of_the_right_shape() -> None:
+    umda = UMDA(CLIPPED, BOUNDS)
     sets = umda.ask(_rng(0))
     assert len(sets) == 50 and all(len(s) == 3 and all(len(r) == 2 for r in s) for s in sets)
     values = np.array(sets)
     assert values[..., 0].min() == -1.0 and values[..., 0].max() == 1.0  # N(0,1) gets clipped
     assert values[..., 1].min() == 0.0 and values[..., 1].max() <= 2.0
     assert all(isinstance(v, float) for v in np.ravel(sets).tolist())
+
+
+def test_thesis_default_samples_and_re_estimates_raw_values() -> None:
+    assert CoevoParams().clip is False
+    raw, clipped = UMDA(PARAMS, BOUNDS), UMDA(CLIPPED, BOUNDS)
+    sets, cut = np.array(raw.ask(_rng(0))), np.array(clipped.ask(_rng(0)))
+    assert sets[..., 0].min() < -1.0 and sets[..., 1].min() < 0.0  # N(0, 1) left as drawn
+    assert np.array_equal(np.clip(sets, (-1.0, 0.0), (1.0, 2.0)), cut)  # same draws
+    fitness = [-float(s[0][1]) for s in sets]  # prefers a low component 1 in slot 0
+    raw.tell(fitness)
+    clipped.tell(fitness)
+    best = np.argsort(-np.array(fitness), kind="stable")[:5]
+    assert np.array_equal(raw.mean, sets[best].mean(axis=0))
+    assert np.array_equal(raw.std, sets[best].std(axis=0))
+    # The clipped variant estimates from the bound: all five best sit at 0.0 there.
+    assert clipped.mean[0][1] == 0.0 and clipped.std[0][1] == 0.0
+    assert raw.mean[0][1] < -1.0 and raw.std[0][1] > 0.0
 
 
 def test_tell_estimates_mean_and_std_of_the_best_k() -> None:
@@ -85,5 +104,9 @@ def test_params_are_validated() -> None:
         CoevoParams(n_pairs=0)
     with pytest.raises(ConfigError, match="coevo.init_std"):
         CoevoParams(init_std=-1.0)
+    with pytest.raises(ConfigError, match="coevo.clip"):
+        CoevoParams(clip=1)  # type: ignore[arg-type]
+    with pytest.raises(ConfigError, match="coevo.n_actions"):
+        CoevoParams(n_actions=True)
     assert (CoevoParams().population, CoevoParams().selection, CoevoParams().n_actions) == (
         100, 10, 8)  # Table 4.2

@@ -203,7 +203,7 @@ def test_resolve_finds_every_registered_operator() -> None:
     for name, op in REPLACEMENT.items():
         assert resolve("replacement", name) is op
     assert set(SELECTION) == {"tournament"} and set(CROSSOVER) == {"one_point", "none"}
-    assert set(MUTATION) == {"uniform"} and set(REPLACEMENT) == {"parents", "generational"}
+    assert set(MUTATION) == {"uniform"} and set(REPLACEMENT) == {"parents", "pairs", "generational"}
 
 
 def test_resolve_unknown_name_lists_known_names() -> None:

@@ -52,7 +52,7 @@ def test_boundary_values_are_accepted() -> None:
         ("selection", "roulette", "unknown selection 'roulette' (known: tournament)"),
         ("crossover", "two_point", "(known: none, one_point)"),
         ("mutation", "swap", "(known: uniform)"),
-        ("replacement", "elitist", "(known: generational, parents)"),
+        ("replacement", "elitist", "(known: generational, pairs, parents)"),
         ("replacement", None, "unknown replacement None"),
     ],
 )

@@ -1,4 +1,5 @@
-"""The thesis' parent replacement, hand-checked case by case, and generational replacement.
+"""Replacement operators, hand-checked case by case: the thesis' own-parent rule
+(``parents``), dtcc's pairwise variant (``pairs``) and generational replacement.
 
 Genotypes are one codon long and equal to an id, so each test reads which individual ended
 up in which slot.
@@ -9,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dtcc.ge import replace_generation, replace_parents
+from dtcc.ge import ReplacementOp, replace_generation, replace_pairs, replace_parents
 from dtcc.ge.genotype import Population
 
 
@@ -22,12 +23,13 @@ def run(
     parents: list[int],
     kid_fit: list[float],
     protected: tuple[int, ...] = (),
+    op: ReplacementOp = replace_pairs,
 ) -> tuple[list[int], list[float]]:
     """Slots hold ids 0…n-1; offspring ids are 100, 101, … in offspring order."""
     n = len(pop_fit)
     mask = np.zeros(n, dtype=np.bool_)
     mask[list(protected)] = True
-    pop, fit = replace_parents(
+    pop, fit = op(
         population(*range(n)),
         np.array(pop_fit),
         np.array(parents, dtype=np.int64),
@@ -38,10 +40,43 @@ def run(
     return pop[:, 0].tolist(), fit.tolist()
 
 
+def own(pop_fit: list[float], parents: list[int], kid_fit: list[float],
+        protected: tuple[int, ...] = ()) -> tuple[list[int], list[float]]:
+    """``run`` with the thesis' rule, ``replace_parents``."""
+    return run(pop_fit, parents, kid_fit, protected, op=replace_parents)
+
+
+def test_thesis_offspring_challenges_only_its_own_parent() -> None:
+    # p_x = 0: kid 100 is slot 0's mutated copy, kid 101 slot 1's. Kid 100 (3) is worse than
+    # its parent (5) and must not take slot 1 (fitness 1) although it beats it; kid 101 (0)
+    # beats nobody. The pairwise variant would put kid 100 into slot 1.
+    assert own([5.0, 1.0], [0, 1], [3.0, 0.0]) == ([0, 1], [5.0, 1.0])
+    assert run([5.0, 1.0], [0, 1], [3.0, 0.0]) == ([0, 100], [5.0, 3.0])
+    assert own([5.0, 1.0], [0, 1], [6.0, 2.0]) == ([100, 101], [6.0, 2.0])
+
+
+def test_thesis_parent_selected_twice_keeps_its_best_better_offspring() -> None:
+    # Slot 1 won three tournaments; its kids 4, 7, 6 are settled in order against the
+    # current occupant: 4 > 1 gets in, 7 > 4 replaces it, 6 < 7 does not.
+    got = own([0.0, 1.0, 0.0], [1, 1, 1], [4.0, 7.0, 6.0])
+    assert got == ([0, 101, 2], [0.0, 7.0, 0.0])
+
+
+def test_thesis_rule_ties_and_protected_slots_never_replace() -> None:
+    assert own([5.0, 1.0], [0, 1], [5.0, 1.0]) == ([0, 1], [5.0, 1.0])
+    assert own([1.0, 5.0], [0, 1], [9.0, 9.0], protected=(0,)) == ([0, 101], [1.0, 9.0])
+
+
+def test_thesis_rule_does_not_modify_inputs() -> None:
+    pop, fit = population(0, 1), np.array([1.0, 2.0])
+    replace_parents(
+        pop, fit, np.array([0, 1]), population(5, 6), np.array([9.0, 9.0]), np.zeros(2, bool)
+    )
+    assert pop.tolist() == [[0], [1]] and fit.tolist() == [1.0, 2.0]
+
+
 def test_best_offspring_replaces_the_worst_parent_not_the_first() -> None:
-    # Regression for the thesis code, which compared every offspring with its first parent
-    # only (np.argmin over a map object is always 0): there, 3 < 5 and 0 < 5 would replace
-    # nothing. The rule: best offspring (3) beats the worst parent (slot 1, fitness 1).
+    # Pairwise variant: best offspring (3) beats the worst parent (slot 1, fitness 1).
     assert run([5.0, 1.0], [0, 1], [3.0, 0.0]) == ([0, 100], [5.0, 3.0])
 
 
@@ -106,9 +141,9 @@ def test_odd_last_offspring_faces_its_single_parent() -> None:
     assert run([1.0, 1.0, 1.0], [0, 1, 2], [0.0, 0.0, 4.0]) == ([0, 1, 102], [1.0, 1.0, 4.0])
 
 
-def test_replace_parents_does_not_modify_inputs() -> None:
+def test_replace_pairs_does_not_modify_inputs() -> None:
     pop, fit = population(0, 1), np.array([1.0, 2.0])
-    replace_parents(
+    replace_pairs(
         pop, fit, np.array([0, 1]), population(5, 6), np.array([9.0, 9.0]), np.zeros(2, bool)
     )
     assert pop.tolist() == [[0], [1]] and fit.tolist() == [1.0, 2.0]

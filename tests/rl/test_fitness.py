@@ -50,7 +50,7 @@ def _reference_train(tree: Tree, task: TaskSpec, params: QParams, n: int, seed: 
         if params.decay_per == "episode":
             epsilon = epsilon_at(params, k)
         while not done:
-            action = select(tables.q[leaf], epsilon, uniforms.next())
+            action = select(tables.q[leaf], epsilon, uniforms.next(), params.ties)
             obs, reward, terminated, truncated, _ = env.step(action)
             nxt = policy(tuple(obs.tolist()))
             update(tables, leaf, action, float(reward), nxt, terminated, params)
@@ -66,8 +66,14 @@ def _reference_train(tree: Tree, task: TaskSpec, params: QParams, n: int, seed: 
     ("task_id", "params", "n"),
     [
         ("CartPole-v1", QParams(), 12),  # terminations
-        ("CartPole-v1", QParams(learning_rate="auto", always_bootstrap=True, epsilon=0.5), 8),
+        ("CartPole-v1", QParams(always_bootstrap=False, ties="first"), 12),
+        ("CartPole-v1", QParams(learning_rate="auto", epsilon=0.5), 8),
+        ("CartPole-v1", QParams(learning_rate="auto", visit_offset=0, epsilon=0.5), 8),
         ("CartPole-v1", QParams(epsilon=1.0, epsilon_decay=0.7, q_low=0.0, q_high=0.0), 8),
+        # Q0 = 0 and a slow ε decay: many exact ties, broken at random by the thesis default
+        ("CartPole-v1", QParams(epsilon=0.3, learning_rate="auto", q_low=0.0, q_high=0.0), 8),
+        ("CartPole-v1", QParams(epsilon=0.0, learning_rate=0.5, q_low=0.0, q_high=0.0,
+                                ties="first"), 4),
         ("CartPole-v1", QParams(epsilon=1.0, epsilon_decay=0.99, decay_per="step"), 8),
         ("MountainCar-v0", QParams(epsilon=0.3), 2),  # truncations at 200 steps
     ],
@@ -96,7 +102,10 @@ def test_known_good_tree_balances_the_pole() -> None:
 
 def test_training_learns_the_right_actions() -> None:
     # Q starts at 0 everywhere, so the untrained greedy policy pushes left in both leaves.
-    params = QParams(learning_rate=0.1, epsilon=0.1, discount=0.99, q_low=0.0, q_high=0.0)
+    # dtcc's variant: no bootstrap from the failure state (with it, i.e. Algorithm 3, the
+    # fall looks as valuable as balancing and only 3 of 12 seeds learn this in 60 episodes).
+    params = QParams(learning_rate=0.1, epsilon=0.1, discount=0.99, q_low=0.0, q_high=0.0,
+                     always_bootstrap=False, ties="first")
     assert evaluate_greedy(LEARNED, {0: 0, 1: 0}, CART, 3, seed=0).mean < 50
     learned = 0
     for seed in range(6):
@@ -152,10 +161,14 @@ def test_early_stopping_triggers_in_training() -> None:
     assert result.stopped_early and n < 300 and n % 3 == 0
     assert stopping.should_stop(result.returns)
     assert not any(stopping.should_stop(result.returns[:k]) for k in range(n))
-    assert result.fitness == statistics.fmean(result.returns[-3:])
-    everything = EarlyStopping(delta=3, score="all")
-    assert train(single, CART, QParams(epsilon=0.5), 300, 4, everything).fitness == (
-        statistics.fmean(result.returns))
+    # Algorithm 3 (the default): the mean of every episode run, not of the last window.
+    assert stopping.score == "all" and result.fitness == statistics.fmean(result.returns)
+    assert result.fitness != statistics.fmean(result.returns[-3:])
+    window = EarlyStopping(delta=3, score="window")
+    assert train(single, CART, QParams(epsilon=0.5), 300, 4, window).fitness == (
+        statistics.fmean(result.returns[-3:]))
+    with pytest.raises(ConfigError, match="must be one of all, window"):
+        EarlyStopping(delta=3, score="last")  # type: ignore[arg-type]
 
 
 def test_fixed_leaves_keep_their_action_while_learning() -> None:
@@ -207,4 +220,4 @@ def test_lunar_lander_thesis_setup_runs() -> None:
     assert 4 <= len(result.returns) <= 6 and len(result.returns) % 2 == 0
     assert len(result.q) == 2 and all(len(row) == 4 for row in result.q)
     assert result.steps == sum(map(sum, result.visits)) > 0
-    assert result.fitness == statistics.fmean(result.returns[-2:])
+    assert result.fitness == statistics.fmean(result.returns)

@@ -18,16 +18,16 @@ from dtcc.emit.common import (
     action_names,
     describe_input,
     environment,
+    input_locals,
     metric_rows,
-    minmax_text,
     nest,
     rules_heading,
     version,
 )
 from dtcc.emit.exprs import Used, c_compare
 from dtcc.emit.names import C_RESERVED, Namer, c_comment, c_string, check_identifier
-from dtcc.emit.printers import format_float
 from dtcc.ir.nodes import Action, Leaf, Slot, Value
+from dtcc.ir.printers import format_float
 from dtcc.ir.program import InputSpec, Program
 from dtcc.ir.text import to_text
 from dtcc.ir.walk import tree_vars
@@ -43,20 +43,9 @@ def _bounds(spec: InputSpec) -> str:
 def _locals(program: Program, reserved: frozenset[str],
             param: str) -> tuple[list[str], dict[int, str]]:
     """``const double`` lines for the inputs the tree reads, and each tree input's name."""
-    namer = Namer(reserved | {s.name for s in program.inputs})
-    lines: list[str] = []
-    names: dict[int, str] = {}
-    for i in sorted(tree_vars(program.tree)):
-        spec = program.inputs[i]
-        comment = c_comment(describe_input(spec))
-        lines.append(f"const double {spec.name} = {param}[{i}]; /* {comment} */")
-        names[i] = spec.name
-        if program.features.kind == "minmax":
-            scaled = namer.fresh(f"{spec.name}_scaled")
-            text = minmax_text(spec, spec.name)
-            lines.append(f"const double {scaled} = {text}; /* in [0, 1] */")
-            names[i] = scaled
-    return lines, names
+    return input_locals(
+        program, Namer(reserved | {s.name for s in program.inputs}), lambda i: f"{param}[{i}]",
+        lambda name, value, comment: f"const double {name} = {value}; /* {c_comment(comment)} */")
 
 
 def _leaf(program: Program, names: list[str]) -> Any:

@@ -17,30 +17,20 @@ from typing import Any
 import jinja2
 
 from dtcc import __version__
-from dtcc.emit.printers import print_expr
-from dtcc.errors import DtccError
+from dtcc.emit.names import Namer
 from dtcc.ir import walk
-from dtcc.ir.nodes import (
-    Action,
-    BinOp,
-    Compare,
-    Const,
-    Leaf,
-    Learned,
-    Output,
-    Slot,
-    Split,
-    Tree,
-    Var,
-)
+from dtcc.ir.features import StageCode, stage_for
+from dtcc.ir.leaves import resolve_leaves
+from dtcc.ir.nodes import Action, Compare, Leaf, Split, Tree
+from dtcc.ir.printers import print_expr
 from dtcc.ir.program import InputSpec, Program
 from dtcc.ir.typecheck import typecheck
 from dtcc.metrics import complexity, depth, leaves, splits
 from dtcc.policy import Policy
 from dtcc.resources import templates_dir
 
-__all__ = ["DASH", "Syntax", "action_names", "environment", "metric_rows", "minmax_text",
-           "nest", "resolve", "rules_heading", "version"]
+__all__ = ["DASH", "Syntax", "action_names", "environment", "input_locals", "metric_rows",
+           "nest", "resolve", "rules_heading", "stage_code", "version"]
 
 DASH = "—"
 
@@ -71,19 +61,6 @@ def environment() -> jinja2.Environment:
     )
 
 
-def _resolve_leaf(leaf: Leaf, policy: Policy) -> Output:
-    if not isinstance(leaf.output, Learned):
-        return leaf.output
-    stats = policy.leaves.get(leaf.id)
-    if stats is None or stats.action is None:
-        raise DtccError(f"leaves.{leaf.id}", "leaf is unresolved (Learned) and the policy's "
-                                             "leaf table gives no action for it")
-    k = stats.action
-    if policy.program.outputs.kind == "continuous":
-        return Slot(k)
-    return Action(k)
-
-
 def resolve(policy: Policy) -> Program:
     """The policy's program with every ``Learned()`` leaf replaced by its recorded action.
 
@@ -92,52 +69,11 @@ def resolve(policy: Policy) -> Program:
             the feature stage cannot be emitted (unknown kind, infinite or empty bounds).
     """
     program = policy.program
-    stack: list[Tree] = [program.tree]
-    resolved: dict[int, Output] = {}
-    while stack:
-        node = stack.pop()
-        match node:
-            case Leaf():
-                resolved[node.id] = _resolve_leaf(node, policy)
-            case Split(then=then, other=other):
-                stack.extend((other, then))
-            case _:
-                raise TypeError(f"not a tree node: {type(node).__name__}")
-    tree = _replace_leaves(program.tree, resolved)
+    actions = {leaf_id: stats.action for leaf_id, stats in policy.leaves.items()}
+    tree = resolve_leaves(program.tree, actions, slots=program.outputs.kind == "continuous")
     typecheck(tree, program.signature)
-    _check_features(program)
+    stage_for(program.features.kind, program.inputs)
     return replace(program, tree=tree)
-
-
-def _replace_leaves(tree: Tree, outputs: dict[int, Output]) -> Tree:
-    # Post-order rebuild with an explicit stack: (node, children done?).
-    done: list[Tree] = []
-    stack: list[tuple[Tree, bool]] = [(tree, False)]
-    while stack:
-        node, expanded = stack.pop()
-        match node:
-            case Leaf(id=leaf_id):
-                done.append(Leaf(leaf_id, outputs[leaf_id]))
-            case Split(test=test) if expanded:
-                other, then = done.pop(), done.pop()
-                done.append(Split(test, then, other))
-            case Split(then=then, other=other):
-                stack.extend(((node, True), (other, False), (then, False)))
-            case _:
-                raise TypeError(f"not a tree node: {type(node).__name__}")
-    return done[0]
-
-
-def _check_features(program: Program) -> None:
-    kind = program.features.kind
-    if kind == "identity":
-        return
-    if kind != "minmax":
-        raise DtccError("task.features", f"the feature stage {kind!r} cannot be emitted yet")
-    for spec in program.inputs:
-        if not (math.isfinite(spec.low) and math.isfinite(spec.high) and spec.low < spec.high):
-            raise DtccError(f"task.inputs.{spec.name}",
-                            "min-max scaling needs finite bounds with low < high")
 
 
 def action_names(program: Program) -> list[str]:
@@ -149,11 +85,14 @@ def action_names(program: Program) -> list[str]:
     return names + [f"action {k}" for k in range(len(names), count)]
 
 
+def stage_code(program: Program) -> StageCode:
+    """What the program's feature stage emits (registered in ``dtcc.ir.features``)."""
+    return stage_for(program.features.kind).code(program.inputs)
+
+
 def rules_heading(program: Program) -> str:
-    """The line above the DSL text in code comments; says what names mean under min-max."""
-    if program.features.kind == "minmax":
-        return "Rules (dtcc policy DSL; each name is its scaled input (x - low) / (high - low)):"
-    return "Rules (dtcc policy DSL):"
+    """The line above the DSL text in code comments; says what names mean in the rules."""
+    return stage_code(program).rules_heading
 
 
 def describe_input(spec: InputSpec) -> str:
@@ -210,14 +149,29 @@ def metric_rows(policy: Policy, program: Program) -> list[tuple[str, str]]:
     ]
 
 
-def minmax_text(spec: InputSpec, raw: str) -> str:
-    """The min-max stage for one input, ``(raw - low) / span``, in Python and C alike.
+def input_locals(program: Program, namer: Namer, read: Callable[[int], str],
+                 assign: Callable[[str, str, str], str]) -> tuple[list[str], dict[int, str]]:
+    """Local lines for the inputs the tree reads, and the local each tree input is read from.
 
-    ``span = high - low`` is folded here; it is the same double the reference computes, and
-    ``resolve`` guaranteed it is finite and positive, so the division never traps.
+    Each read input ``i`` becomes ``assign(name, read(i), comment)``; an input the feature
+    stage derives gets a second local holding its expression over the raw locals, printed
+    as plain arithmetic (``StageCode.derived`` never divides by zero, so Python's ``/``
+    cannot raise, and C's is IEEE anyway).
     """
-    expr = BinOp("/", BinOp("-", Var(0), Const(spec.low)), Const(spec.high - spec.low))
-    return print_expr(expr, lambda _: raw)
+    code = stage_code(program)
+    lines: list[str] = []
+    names: dict[int, str] = {}
+    raw_names = [s.name for s in program.inputs]
+    for i in sorted(walk.tree_vars(program.tree)):
+        spec = program.inputs[i]
+        lines.append(assign(spec.name, read(i), describe_input(spec)))
+        names[i] = spec.name
+        derived = code.derived[i]
+        if derived is not None:
+            names[i] = namer.fresh(f"{spec.name}_{code.suffix}")
+            lines.append(assign(names[i], print_expr(derived, raw_names.__getitem__),
+                                code.comment))
+    return lines, names
 
 
 @dataclass(frozen=True)

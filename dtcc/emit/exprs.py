@@ -13,8 +13,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Final
 
-from dtcc.emit.printers import print_compare, print_expr
 from dtcc.ir.nodes import BinOp, Call, Compare, Const, Expr, Neg, Var
+from dtcc.ir.printers import print_compare, print_expr
 
 __all__ = ["Used", "c_compare", "python_compare"]
 

@@ -14,11 +14,11 @@ import math
 import re
 from typing import Any, Final
 
-from dtcc.emit.common import DASH, action_names, environment, metric_rows, version
+from dtcc.emit.common import DASH, action_names, environment, metric_rows, stage_code, version
 from dtcc.emit.names import check_identifier, one_line
-from dtcc.emit.printers import format_float
 from dtcc.emit.prose import Phrase, describe, number, symbols
 from dtcc.ir.nodes import Action, Compare, Leaf, Output, Slot, Split, Tree, Value
+from dtcc.ir.printers import format_float
 from dtcc.ir.program import Program
 from dtcc.ir.walk import leaves, splits
 from dtcc.policy import LeafStats, Policy
@@ -236,7 +236,7 @@ def emit_markdown(policy: Policy, program: Program, name: str) -> dict[str, str]
     context = {
         "title": md(program.task_id or "decision-tree policy"),
         "kind": _KIND_WORDS.get(program.outputs.kind, program.outputs.kind),
-        "features": program.features.kind,
+        "feature_note": stage_code(program).sheet_note,
         "name": md(name),
         "metrics": [(label, value) for label, value in metric_rows(policy, program)],
         "legend": _legend(program),

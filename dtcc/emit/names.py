@@ -8,12 +8,10 @@ mean something else, so it is refused here with one clear line before anything i
 
 from __future__ import annotations
 
-import keyword
-import re
 from collections.abc import Iterable
-from typing import Final
 
 from dtcc.errors import DtccError
+from dtcc.ir.identifiers import C_RESERVED, IDENTIFIER, PYTHON_RESERVED
 
 __all__ = [
     "C_RESERVED",
@@ -24,39 +22,6 @@ __all__ = [
     "check_identifier",
     "one_line",
 ]
-
-IDENTIFIER: Final = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
-
-# Builtins and module-level names the generated Python uses; a local of the same name
-# would shadow them inside ``act``.
-PYTHON_RESERVED: Final = frozenset(keyword.kwlist) | frozenset(keyword.softkwlist) | {
-    "ACTIONS", "INPUTS", "act", "predict", "main", "observation", "math", "sys", "argparse",
-    "collections", "abc", "typing",
-    "abs", "float", "int", "len", "str", "tuple", "print", "ValueError", "SystemExit",
-    "Sequence", "_div", "_min", "_max", "__name__", "__file__", "__doc__",
-}
-
-C99_KEYWORDS: Final = frozenset({
-    "auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else",
-    "enum", "extern", "float", "for", "goto", "if", "inline", "int", "long", "register",
-    "restrict", "return", "short", "signed", "sizeof", "static", "struct", "switch",
-    "typedef", "union", "unsigned", "void", "volatile", "while", "_Bool", "_Complex",
-    "_Imaginary",
-})
-
-# Names the generated C uses or that <math.h> may define as macros, plus C++ keywords a
-# header included from C++ must not use.
-C_RESERVED: Final = C99_KEYWORDS | {
-    "obs", "out", "main", "fabs", "dtcc_min", "dtcc_max", "NULL", "EOF", "errno",
-    "INFINITY", "NAN", "HUGE_VAL", "HUGE_VALF", "HUGE_VALL", "FP_NAN", "FP_INFINITE",
-    "FP_ZERO", "FP_SUBNORMAL", "FP_NORMAL", "FP_FAST_FMA", "FP_ILOGB0", "FP_ILOGBNAN",
-    "MATH_ERRNO", "MATH_ERREXCEPT", "math_errhandling", "fpclassify", "isfinite", "isinf",
-    "isnan", "isnormal", "signbit", "isgreater", "isgreaterequal", "isless", "islessequal",
-    "islessgreater", "isunordered", "bool", "true", "false", "class", "namespace",
-    "template", "typename", "new", "delete", "this", "operator", "private", "public",
-    "protected", "virtual", "friend", "using", "try", "catch", "throw", "explicit",
-    "mutable", "export", "asm", "wchar_t",
-}
 
 
 def check_identifier(name: str, what: str, reserved: frozenset[str], language: str) -> str:

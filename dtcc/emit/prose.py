@@ -16,18 +16,15 @@ from typing import Any, Final
 
 import sympy
 
+from dtcc.emit.common import stage_code
 from dtcc.ir.nodes import BinOp, Call, Compare, Const, Expr, Neg, Var
 from dtcc.ir.program import InputSpec, Program
+from dtcc.ir.semantics import ARITHMETIC, ATOM, COMPARISONS
 
 __all__ = ["Phrase", "describe", "number", "symbols"]
 
-WORD_OPS: Final = {"<": "<", "<=": "≤", ">": ">", ">=": "≥", "==": "=", "!=": "≠"}
-NEGATED: Final = {"<": ">=", "<=": ">", ">": "<=", ">=": "<", "==": "!=", "!=": "=="}
-FLIPPED: Final = {"<": ">", "<=": ">=", ">": "<", ">=": "<=", "==": "==", "!=": "!="}
 _SUPERSCRIPT: Final = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
-_PRECEDENCE: Final = {"+": 1, "-": 1, "*": 2, "/": 2}
-_PROSE_OPS: Final = {"+": "+", "-": "−", "*": "·", "/": "/"}
-_ATOM: Final = 3
+_EXACT_CALLS: Final = {"abs": sympy.Abs, "min": sympy.Min, "max": sympy.Max}
 
 Escape = Callable[[str], str]
 
@@ -77,18 +74,26 @@ class Phrase:
     """False when the else words are not the test's complement for NaN (all but ``!=``)."""
 
 
+def _words(op: str) -> str:
+    return COMPARISONS[op].prose
+
+
+def _negated(op: str) -> str:
+    return COMPARISONS[op].negated
+
+
 def _prose(node: Expr, names: list[str]) -> tuple[str, int]:
     match node:
         case Const(value=value):
-            return number(value), _ATOM
+            return number(value), ATOM
         case Var(index=index):
-            return names[index], _ATOM
+            return names[index], ATOM
         case Neg(operand=operand):
             inner, prec = _prose(operand, names)
-            return (f"−({inner})" if prec < _ATOM or inner.startswith("−") else f"−{inner}",
-                    _ATOM)
+            return (f"−({inner})" if prec < ATOM or inner.startswith("−") else f"−{inner}",
+                    ATOM)
         case BinOp(op=op, left=left, right=right):
-            mine = _PRECEDENCE[op]
+            mine = ARITHMETIC[op].precedence
             left_text, left_prec = _prose(left, names)
             if left_prec < mine:
                 left_text = f"({left_text})"
@@ -98,11 +103,11 @@ def _prose(node: Expr, names: list[str]) -> tuple[str, int]:
             if right_prec <= mine or right_text.startswith("−"):
                 right_text = f"({right_text})"
             sep = "" if op == "*" else " "
-            return f"{left_text}{sep}{_PROSE_OPS[op]}{sep}{right_text}", mine
+            return f"{left_text}{sep}{ARITHMETIC[op].prose}{sep}{right_text}", mine
         case Call(fn="abs", args=(arg,)):
-            return f"|{_prose(arg, names)[0]}|", _ATOM
+            return f"|{_prose(arg, names)[0]}|", ATOM
         case Call(fn=fn, args=args):
-            return f"{fn}({', '.join(_prose(a, names)[0] for a in args)})", _ATOM
+            return f"{fn}({', '.join(_prose(a, names)[0] for a in args)})", ATOM
         case _:
             raise TypeError(f"not an expression node: {type(node).__name__}")
 
@@ -116,21 +121,10 @@ def _to_sympy(node: Expr, inputs: list[Any]) -> Any:
         case Neg(operand=operand):
             return -_to_sympy(operand, inputs)
         case BinOp(op=op, left=left, right=right):
-            a, b = _to_sympy(left, inputs), _to_sympy(right, inputs)
-            match op:
-                case "+":
-                    return a + b
-                case "-":
-                    return a - b
-                case "*":
-                    return a * b
-                case "/":
-                    return a / b
-                case _:
-                    raise TypeError(f"not an arithmetic operator: {op!r}")
+            return ARITHMETIC[op].exact(_to_sympy(left, inputs), _to_sympy(right, inputs))
         case Call(fn=fn, args=args):
             values = [_to_sympy(a, inputs) for a in args]
-            return {"abs": sympy.Abs, "min": sympy.Min, "max": sympy.Max}[fn](*values)
+            return _EXACT_CALLS[fn](*values)
         case _:
             raise TypeError(f"not an expression node: {type(node).__name__}")
 
@@ -138,11 +132,13 @@ def _to_sympy(node: Expr, inputs: list[Any]) -> Any:
 def _linear(test: Compare, program: Program) -> tuple[dict[int, Any], Any] | None:
     """Raw-unit weights and constant of ``left - right`` when the test is linear, else None."""
     raw = [sympy.Symbol(f"x{i}", real=True) for i in range(len(program.inputs))]
-    tree_inputs: list[Any] = raw
-    if program.features.kind == "minmax":
-        tree_inputs = [(x - sympy.Rational(s.low)) / sympy.Rational(s.high - s.low)
-                       for x, s in zip(raw, program.inputs, strict=True)]
-    diff = sympy.expand(_to_sympy(test.left, tree_inputs) - _to_sympy(test.right, tree_inputs))
+    tree_inputs = [x if derived is None else _to_sympy(derived, raw)
+                   for x, derived in zip(raw, stage_code(program).derived, strict=True)]
+    try:
+        diff = sympy.expand(_to_sympy(test.left, tree_inputs)
+                            - _to_sympy(test.right, tree_inputs))
+    except (TypeError, ValueError):  # e.g. max(v, 1 / 0): sympy's zoo is not comparable
+        return None
     if diff.has(sympy.zoo, sympy.nan, sympy.oo, -sympy.oo):
         return None
     try:
@@ -160,7 +156,7 @@ def _solved(weights: dict[int, Any], constant: Any,
     """Solve ``Σ w·x + c op 0`` for the input with the largest |w|: (input, op, rhs)."""
     dominant = max(sorted(weights), key=lambda i: abs(weights[i]))
     a = weights[dominant]
-    solved_op = FLIPPED[op] if a < 0 else op
+    solved_op = COMPARISONS[op].flipped if a < 0 else op
     rhs = {i: -w / a for i, w in weights.items() if i != dominant}
     return dominant, solved_op, rhs, -constant / a
 
@@ -178,30 +174,31 @@ def _rhs_text(rhs: dict[int, Any], constant: Any, syms: list[str]) -> str:
 def describe(test: Compare, program: Program, esc: Escape) -> Phrase:
     """The test in words; ``esc`` escapes user text (labels, units) for the destination."""
     syms = [esc(s) for s in symbols(program.inputs)]
-    minmax = program.features.kind == "minmax"
-    shown = [f"n({s})" for s in syms] if minmax else syms
+    code = stage_code(program)
+    shown = [s if derived is None else code.symbol.format(s)
+             for s, derived in zip(syms, code.derived, strict=True)]
     linear = _linear(test, program)
     exact_else = test.op == "!="
 
     def written(op: str) -> str:
-        return (f"{_prose(test.left, shown)[0]} {WORD_OPS[op]} "
+        return (f"{_prose(test.left, shown)[0]} {_words(op)} "
                 f"{_prose(test.right, shown)[0]}")
 
     if linear is None or not linear[0]:
-        return Phrase(written(test.op), written(NEGATED[test.op]), exact_else)
+        return Phrase(written(test.op), written(_negated(test.op)), exact_else)
     weights, constant = linear
     dominant, op, rhs, value = _solved(weights, constant, test.op)
     if not rhs:
         spec = program.inputs[dominant]
         label, unit = esc(spec.label or spec.name), esc(spec.unit)
         threshold = _exact(value) + (f" {unit}" if unit else "")
-        return Phrase(f"{label} {WORD_OPS[op]} {threshold}",
-                      f"{label} {WORD_OPS[NEGATED[op]]} {threshold}", exact_else)
+        return Phrase(f"{label} {_words(op)} {threshold}",
+                      f"{label} {_words(_negated(op))} {threshold}", exact_else)
     right = _rhs_text(rhs, value, syms)
 
     def both(test_op: str, solved_op: str) -> str:
-        solved = f"{syms[dominant]} {WORD_OPS[solved_op]} {right}"
+        solved = f"{syms[dominant]} {_words(solved_op)} {right}"
         as_written = written(test_op)
         return as_written if as_written == solved else f"{as_written} ⇔ {solved} (raw units)"
 
-    return Phrase(both(test.op, op), both(NEGATED[test.op], NEGATED[op]), exact_else)
+    return Phrase(both(test.op, op), both(_negated(test.op), _negated(op)), exact_else)

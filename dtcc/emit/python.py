@@ -17,17 +17,17 @@ from dtcc.emit.common import (
     action_names,
     describe_input,
     environment,
+    input_locals,
     metric_rows,
-    minmax_text,
     nest,
     rules_heading,
     version,
 )
 from dtcc.emit.exprs import Used, python_compare
 from dtcc.emit.names import PYTHON_RESERVED, Namer, check_identifier, one_line
-from dtcc.emit.printers import format_float
 from dtcc.errors import DtccError
 from dtcc.ir.nodes import Action, Leaf, Slot, Value
+from dtcc.ir.printers import format_float
 from dtcc.ir.program import Program
 from dtcc.ir.text import to_text
 from dtcc.ir.walk import depth, tree_vars
@@ -41,19 +41,9 @@ _MAX_DEPTH: Final = 95
 
 def _locals(program: Program) -> tuple[list[str], dict[int, str]]:
     """Assignment lines for the inputs the tree reads, and the name each tree input has."""
-    namer = Namer(PYTHON_RESERVED | {s.name for s in program.inputs})
-    lines: list[str] = []
-    names: dict[int, str] = {}
-    for i in sorted(tree_vars(program.tree)):
-        spec = program.inputs[i]
-        lines.append(f"{spec.name} = float(observation[{i}])  # {one_line(describe_input(spec))}")
-        names[i] = spec.name
-        if program.features.kind == "minmax":
-            scaled = namer.fresh(f"{spec.name}_scaled")
-            text = minmax_text(spec, spec.name)
-            lines.append(f"{scaled} = {text}  # in [0, 1]")
-            names[i] = scaled
-    return lines, names
+    return input_locals(program, Namer(PYTHON_RESERVED | {s.name for s in program.inputs}),
+                        lambda i: f"float(observation[{i}])",
+                        lambda name, value, comment: f"{name} = {value}  # {one_line(comment)}")
 
 
 def _tuple(values: tuple[float, ...]) -> str:

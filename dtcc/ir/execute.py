@@ -9,14 +9,13 @@ emitters print: min-max is ``(x - low) / (high - low)``.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 
 from dtcc.errors import DtccError
+from dtcc.ir.features import stage_for
 from dtcc.ir.interpret import interpret
 from dtcc.ir.nodes import Action, Learned, Slot, Value
 from dtcc.ir.program import Program
-from dtcc.ir.semantics import div
 
 __all__ = ["act", "features"]
 
@@ -25,26 +24,14 @@ def features(program: Program, observation: Sequence[float]) -> tuple[float, ...
     """The tree's inputs for one raw observation.
 
     Raises:
-        DtccError: the observation has the wrong length, the feature stage is not one the
-            reference knows, or min-max scaling lacks finite bounds.
+        DtccError: the observation has the wrong length, or the feature stage is unknown or
+            cannot run on the program's inputs (min-max scaling without a finite range).
     """
     if len(observation) != len(program.inputs):
         raise DtccError("execute", f"expected {len(program.inputs)} inputs, "
                                    f"got {len(observation)}")
     raw = tuple(float(x) for x in observation)
-    match program.features.kind:
-        case "identity":
-            return raw
-        case "minmax":
-            scaled = []
-            for spec, x in zip(program.inputs, raw, strict=True):
-                if not (math.isfinite(spec.low) and math.isfinite(spec.high)):
-                    raise DtccError("execute", f"input {spec.name!r}: min-max scaling needs "
-                                               "finite bounds")
-                scaled.append(div(x - spec.low, spec.high - spec.low))
-            return tuple(scaled)
-        case other:
-            raise DtccError("execute", f"no reference for the feature stage {other!r}")
+    return stage_for(program.features.kind, program.inputs).scalar(program.inputs)(raw)
 
 
 def act(program: Program, observation: Sequence[float]) -> int | tuple[float, ...] | float:

@@ -15,7 +15,7 @@ from typing import Protocol, SupportsFloat
 
 from dtcc.errors import IRError
 from dtcc.ir.nodes import BinOp, Call, Compare, Const, Expr, Leaf, Neg, Split, Tree, Var
-from dtcc.ir.semantics import apply_call, arith
+from dtcc.ir.semantics import COMPARISONS, apply_call, arith
 
 __all__ = ["Observation", "evaluate", "interpret", "test"]
 
@@ -68,21 +68,10 @@ def _evaluate(expr: Expr, values: Sequence[float]) -> float:
 def _test(compare: Compare, values: Sequence[float]) -> bool:
     a = _evaluate(compare.left, values)
     b = _evaluate(compare.right, values)
-    match compare.op:
-        case "<":
-            return a < b
-        case "<=":
-            return a <= b
-        case ">":
-            return a > b
-        case ">=":
-            return a >= b
-        case "==":
-            return a == b
-        case "!=":
-            return a != b
-        case _:
-            raise IRError(f"unknown comparison operator {compare.op!r}")
+    found = COMPARISONS.get(compare.op)
+    if found is None:
+        raise IRError(f"unknown comparison operator {compare.op!r}")
+    return bool(found.apply(a, b))
 
 
 def _floats(observation: Observation) -> tuple[float, ...]:

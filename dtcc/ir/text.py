@@ -14,25 +14,20 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from typing import Final
 
-import dtcc.emit.printers as printers  # module import: printers imports dtcc.ir.nodes
 from dtcc.errors import IRError
 from dtcc.ir.nodes import (
     Action,
-    BinOp,
-    Call,
     Compare,
-    Const,
     Expr,
     Leaf,
     Learned,
-    Neg,
     Output,
     Slot,
     Split,
     Tree,
     Value,
-    Var,
 )
+from dtcc.ir.printers import format_float, print_expr
 
 __all__ = ["KEYWORDS", "compare_to_text", "expr_to_text", "output_text", "to_text"]
 
@@ -40,9 +35,6 @@ KEYWORDS: Final = frozenset(
     "if then else leaf action slot value lt gt le ge eq ne abs min max dot".split()
 )
 """Words the DSL reserves; an input with one of these names can only be written ``x[i]``."""
-
-_PRECEDENCE: Final = {"+": 1, "-": 1, "*": 2, "/": 2}
-_ATOM: Final = 3
 
 VarNamer = Callable[[int], str]
 
@@ -74,40 +66,14 @@ def output_text(output: Output) -> str:
         case Slot(k=k):
             return f"slot({k})"
         case Value(v=v):
-            return f"value({printers.format_float(v)})"
+            return f"value({format_float(v)})"
         case _:
             raise IRError(f"not a leaf output: {type(output).__name__}")
 
 
-def _precedence(expr: Expr) -> int:
-    return _PRECEDENCE[expr.op] if isinstance(expr, BinOp) else _ATOM
-
-
 def _expr(node: Expr, var: VarNamer) -> str:
-    match node:
-        case Const(value=value):
-            return printers.format_float(value)
-        case Var(index=index):
-            return var(index)
-        case Neg(operand=operand):
-            inner = _expr(operand, var)
-            # A constant must stay detached from the sign ("-(0.5)"), or it would read back
-            # as the literal -0.5; a leading minus inside is parenthesised for clarity.
-            glued = isinstance(operand, Var | Call) and not inner.startswith("-")
-            return f"-{inner}" if glued else f"-({inner})"
-        case BinOp(op=op, left=left, right=right):
-            mine = _PRECEDENCE[op]
-            left_text = _expr(left, var)
-            if _precedence(left) < mine:
-                left_text = f"({left_text})"
-            right_text = _expr(right, var)
-            if _precedence(right) <= mine:
-                right_text = f"({right_text})"
-            return f"{left_text} {op} {right_text}"
-        case Call(fn=fn, args=args):
-            return f"{fn}({', '.join(_expr(a, var) for a in args)})"
-        case _:
-            raise IRError(f"not an expression node: {type(node).__name__}")
+    # A negated constant stays detached from its sign ("-(0.5)"): "-0.5" is one literal.
+    return print_expr(node, var, detach_constants=True)
 
 
 def expr_to_text(expr: Expr, names: Sequence[str] | None = None) -> str:

@@ -1,6 +1,6 @@
 """Q-learning leaves, episode loops, fitness (thesis Algorithm 3) and tree compilation."""
 
-from dtcc.rl.closure import Policy, clear_cache, closure_source, compile_tree
+from dtcc.rl.closure import TreeFunction, clear_cache, closure_source, compile_tree
 from dtcc.rl.episodes import episode_seeds, generator, seed_sequence
 from dtcc.rl.fitness import (
     INVALID_FITNESS,
@@ -21,10 +21,10 @@ __all__ = [
     "EarlyStopping",
     "Evaluator",
     "LeafTables",
-    "Policy",
     "QParams",
     "TestResult",
     "TrainResult",
+    "TreeFunction",
     "clear_cache",
     "closure_source",
     "compile_tree",

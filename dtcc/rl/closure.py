@@ -2,7 +2,7 @@
 
 Fitness evaluation calls the tree at every environment step, so walking the IR per step
 (``dtcc.ir.interpret``) would dominate the cost. Instead the typed IR is printed as Python
-source with the shared printers of ``dtcc.emit.printers`` and compiled once. Only code that
+source with the shared printers of ``dtcc.ir.printers`` and compiled once. Only code that
 dtcc generates from a constructed IR is compiled and executed here — never phenotype text,
 which reaches the IR through the parser alone.
 
@@ -22,15 +22,15 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Final
 
-from dtcc.emit.printers import print_compare, print_expr
 from dtcc.errors import IRError
 from dtcc.ir.nodes import BinOp, Call, Compare, Const, Expr, Leaf, Neg, Split, Tree, Var
+from dtcc.ir.printers import print_compare, print_expr
 from dtcc.ir.semantics import div, fmax, fmin
 from dtcc.ir.walk import depth, expr_vars, splits
 
-__all__ = ["Policy", "clear_cache", "closure_source", "compile_tree"]
+__all__ = ["TreeFunction", "clear_cache", "closure_source", "compile_tree"]
 
-Policy = Callable[[tuple[float, ...]], int]
+TreeFunction = Callable[[tuple[float, ...]], int]
 """A compiled tree: observation tuple (after the feature stage) -> id of the leaf that fires."""
 
 MAX_NESTED_DEPTH: Final = 80
@@ -38,7 +38,7 @@ MAX_NESTED_DEPTH: Final = 80
 
 _TEMP_BASE: Final = 1 << 40  # Var indices at or above this name lifted division temporaries
 _CACHE_SIZE: Final = 4096
-_cache: OrderedDict[tuple[Tree, int | None], Policy] = OrderedDict()
+_cache: OrderedDict[tuple[Tree, int | None], TreeFunction] = OrderedDict()
 
 
 def _var(index: int) -> str:
@@ -154,7 +154,7 @@ def _namespace() -> dict[str, object]:
     return {"__builtins__": {}, "abs": abs, "div": div, "fmin": fmin, "fmax": fmax}
 
 
-def _table_policy(tree: Split, n_inputs: int | None) -> Policy:
+def _table_policy(tree: Split, n_inputs: int | None) -> TreeFunction:
     """An iterative evaluator over a branch table; ``~id`` (negative) marks a leaf."""
     nodes = splits(tree)
     position = {id(node): i for i, node in enumerate(nodes)}
@@ -184,7 +184,7 @@ def closure_source(tree: Tree, n_inputs: int | None = None) -> str:
     return _nested_source(tree, n_inputs)
 
 
-def compile_tree(tree: Tree, n_inputs: int | None = None) -> Policy:
+def compile_tree(tree: Tree, n_inputs: int | None = None) -> TreeFunction:
     """Compile a tree into ``policy(obs) -> leaf id``, cached by tree (trees are hashable).
 
     Args:
@@ -209,7 +209,7 @@ def compile_tree(tree: Tree, n_inputs: int | None = None) -> Policy:
     return policy
 
 
-def _build(tree: Tree, n_inputs: int | None) -> Policy:
+def _build(tree: Tree, n_inputs: int | None) -> TreeFunction:
     if isinstance(tree, Leaf):
         leaf_id = tree.id
         return lambda obs: leaf_id

@@ -21,7 +21,8 @@ from typing import Any, Final, Literal
 import numpy as np
 
 from dtcc.errors import ConfigError, DtccError
-from dtcc.ir.nodes import Action, Leaf, Learned, Output, Slot, Split, Tree
+from dtcc.ir.leaves import resolve_leaves
+from dtcc.ir.nodes import Action, Learned, Slot, Tree
 from dtcc.ir.program import Features
 from dtcc.ir.walk import leaves
 from dtcc.rl.closure import compile_tree
@@ -116,33 +117,6 @@ class TestResult:
     leaf_visits: dict[int, int]
     """Steps on which each leaf id fired (coverage)."""
     steps: int
-
-
-def resolve_leaves(tree: Tree, leaf_actions: Mapping[int, int] | None = None, *,
-                   slots: bool = False) -> Tree:
-    """The tree with every ``Learned`` leaf fixed to ``leaf_actions[id]``.
-
-    Args:
-        tree: The trained tree.
-        leaf_actions: The greedy action (or slot) per learned leaf id.
-        slots: Fix learned leaves to ``Slot(k)`` (continuous tasks) instead of ``Action(k)``.
-
-    Raises:
-        DtccError: A learned leaf has no action in ``leaf_actions``.
-    """
-    fixed: Callable[[int], Output] = Slot if slots else Action
-    match tree:
-        case Leaf(id=leaf_id, output=Learned()):
-            if leaf_actions is None or leaf_id not in leaf_actions:
-                raise DtccError("leaves", f"leaf {leaf_id} is learned but has no action")
-            return Leaf(leaf_id, fixed(int(leaf_actions[leaf_id])))
-        case Leaf():
-            return tree
-        case Split(test=test, then=then, other=other):
-            return Split(test, resolve_leaves(then, leaf_actions, slots=slots),
-                         resolve_leaves(other, leaf_actions, slots=slots))
-        case _:
-            raise TypeError(f"not a tree node: {type(tree).__name__}")
 
 
 def _fixed_actions(tree: Tree, n_actions: int, learned: int, slots: bool = False) -> list[int]:

@@ -34,6 +34,7 @@ from dtcc.ir.nodes import (
     Var,
 )
 from dtcc.ir.program import Program
+from dtcc.ir.semantics import ARITHMETIC, COMPARISONS
 from dtcc.ir.walk import leaves
 
 __all__ = ["compare", "evaluate", "leaf_ids", "minmax", "predict", "program_leaf_ids"]
@@ -77,39 +78,21 @@ def evaluate(expr: Expr, column: Column, n: int) -> Floats:
 
 
 def _arith(op: str, a: Floats, b: Floats) -> Floats:
+    found = ARITHMETIC.get(op)
+    if found is None:
+        raise IRError(f"unknown arithmetic operator {op!r}")
     with np.errstate(all="ignore"):
-        match op:
-            case "+":
-                return a + b
-            case "-":
-                return a - b
-            case "*":
-                return a * b
-            case "/":
-                return a / b
-            case _:
-                raise IRError(f"unknown arithmetic operator {op!r}")
+        result: Floats = found.ufunc(a, b)
+    return result
 
 
 def compare(test: Compare, column: Column, n: int) -> NDArray[np.bool_]:
     """The truth of ``test`` on ``n`` rows (IEEE: false with NaN, except ``!=``)."""
+    found = COMPARISONS.get(test.op)
+    if found is None:
+        raise IRError(f"unknown comparison operator {test.op!r}")
     a, b = evaluate(test.left, column, n), evaluate(test.right, column, n)
-    truth: NDArray[np.bool_]
-    match test.op:
-        case "<":
-            truth = a < b
-        case "<=":
-            truth = a <= b
-        case ">":
-            truth = a > b
-        case ">=":
-            truth = a >= b
-        case "==":
-            truth = a == b
-        case "!=":
-            truth = a != b
-        case _:
-            raise IRError(f"unknown comparison operator {test.op!r}")
+    truth: NDArray[np.bool_] = found.apply(a, b)
     return truth
 
 

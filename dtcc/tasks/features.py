@@ -1,27 +1,21 @@
-"""The feature stage between raw observations and the tree's inputs, as plain Python.
+"""A task's feature stage as the episode loop uses it: one fast function per run.
 
-Stages return a function over tuples of floats so the episode loop never touches numpy per
-step. ``minmax`` maps each input to [0, 1] as ``(x - low) / (high - low)`` (the oblique
-thesis grammars read normalised inputs); the ``(low, high)`` pairs are the task's
-``scales`` — the thesis' working ranges where the observation space is unbounded.
+The stage itself is the registered object of ``dtcc.ir.features`` (the same one the
+reference and the emitters consult); this module only supplies what a gymnasium task adds:
+which bounds a stage reads. A stage that ``uses_scales`` (``minmax``) reads the task's
+``scales`` — the thesis' working ranges where the observation space is unbounded — so the
+``InputSpec``s a program carries hold those, and the emitted code scales by the same range.
+Stages return a function over tuples of floats so the loop never touches numpy per step.
 """
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable
-
-from dtcc.errors import ConfigError
+from dtcc.errors import ConfigError, DtccError
+from dtcc.ir.features import FeatureStage, ObservationMap, minmax_range_ok, stage_for
 from dtcc.ir.program import Features, InputSpec
 from dtcc.tasks.spec import TaskSpec
 
-__all__ = ["FeatureStage", "feature_stage", "minmax_bounds", "program_inputs"]
-
-FeatureStage = Callable[[tuple[float, ...]], tuple[float, ...]]
-
-
-def _identity(obs: tuple[float, ...]) -> tuple[float, ...]:
-    return obs
+__all__ = ["ObservationMap", "feature_stage", "minmax_bounds", "program_inputs"]
 
 
 def minmax_bounds(task: TaskSpec) -> tuple[tuple[float, float], ...]:
@@ -32,42 +26,41 @@ def minmax_bounds(task: TaskSpec) -> tuple[tuple[float, float], ...]:
             min-max normalisation would divide by infinity.
     """
     for spec, (low, high) in zip(task.inputs, task.scales, strict=True):
-        if not (math.isfinite(low) and math.isfinite(high)) or high <= low:
+        if not minmax_range_ok(low, high):
             raise ConfigError(
                 "features", f"minmax: input {spec.name!r} of {task.id} has no finite range "
                 f"[{low}, {high}]; use features = 'identity' or give the task finite scales")
     return task.scales
 
 
-def feature_stage(task: TaskSpec, features: Features | None = None) -> FeatureStage:
+def _stage(task: TaskSpec, features: Features | None) -> FeatureStage:
+    try:
+        return stage_for("identity" if features is None else features.kind)
+    except DtccError as exc:
+        raise ConfigError("features", f"{exc.what} for task {task.id}") from None
+
+
+def feature_stage(task: TaskSpec, features: Features | None = None) -> ObservationMap:
     """A fast function ``raw observation tuple -> tree input tuple``.
 
     Raises:
         ConfigError: Unknown feature stage, or ``minmax`` on an input without a finite range.
     """
-    kind = "identity" if features is None else features.kind
-    if kind == "identity":
-        return _identity
-    if kind != "minmax":
-        raise ConfigError("features", f"unknown feature stage {kind!r} for task {task.id}")
-    # Division, not multiplication by a reciprocal: the emitted policies and the reference
-    # (dtcc.ir.execute) compute (x - low) / (high - low), and the doubles must agree.
-    pairs = tuple((low, high - low) for low, high in minmax_bounds(task))
-
-    def minmax(obs: tuple[float, ...]) -> tuple[float, ...]:
-        return tuple([(x - low) / span for x, (low, span) in zip(obs, pairs, strict=True)])
-
-    return minmax
+    inputs = program_inputs(task, features)
+    return _stage(task, features).scalar(inputs)
 
 
 def program_inputs(task: TaskSpec, features: Features | None = None) -> tuple[InputSpec, ...]:
     """The ``InputSpec`` tuple a ``Program`` with this feature stage should carry.
 
-    Emitters read the bounds of a ``minmax`` program's inputs as the normalisation range, so
-    for ``minmax`` the bounds are replaced by the scales actually used; otherwise the task's
-    sound observation bounds are kept.
+    Emitters read the bounds of a scaling stage's inputs as its range, so for such a stage
+    the bounds are replaced by the scales actually used; otherwise the task's sound
+    observation bounds are kept.
+
+    Raises:
+        ConfigError: Unknown feature stage, or a scaling stage on an input without a range.
     """
-    if features is None or features.kind != "minmax":
+    if not _stage(task, features).uses_scales:
         return task.inputs
     return tuple(InputSpec(s.name, s.label, s.unit, low, high)
                  for s, (low, high) in zip(task.inputs, minmax_bounds(task), strict=True))

@@ -13,14 +13,14 @@ Column names become identifiers that reach generated code, so they are made safe
 
 from __future__ import annotations
 
-import math
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Final, Literal, TypeAlias
 
-from dtcc.emit.names import C_RESERVED, PYTHON_RESERVED
 from dtcc.errors import DtccError
+from dtcc.ir.features import minmax_range_ok
+from dtcc.ir.identifiers import C_RESERVED, PYTHON_RESERVED
 from dtcc.ir.nodes import Tree
 from dtcc.ir.program import Features, InputSpec, Outputs, Program, Signature
 
@@ -79,8 +79,7 @@ class TabularTask:
         if self.problem == "classification" and len(self.classes) < 2:
             raise DtccError(f"task {self.id}", "classification needs at least two classes")
         for spec in self.inputs:
-            if not (math.isfinite(spec.low) and math.isfinite(spec.high)
-                    and spec.low < spec.high):
+            if not minmax_range_ok(spec.low, spec.high):
                 raise DtccError(f"task {self.id}", f"input {spec.name!r} needs a finite "
                                 "range with low < high for min-max scaling")
 

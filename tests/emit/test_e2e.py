@@ -147,7 +147,7 @@ def test_c_random_trees(policy: Policy) -> None:
 def test_harness_catches_a_one_ulp_threshold_change(target: str) -> None:
     """The comparison can fail: nudge one threshold by one ulp in the emitted text."""
     from dtcc.emit import render
-    from dtcc.emit.printers import format_float
+    from dtcc.ir.printers import format_float
 
     policy = thesis_policy("orthogonal")
     files = render(policy, target)

@@ -28,7 +28,7 @@ def test_all_is_explicit_and_importable() -> None:
 
 def test_importing_the_printers_first_has_no_cycle() -> None:
     # printers imports dtcc.ir.nodes, whose package imports text, which uses printers.
-    for module in ("dtcc.emit.printers", "dtcc.ir.text", "dtcc.ir.typecheck"):
+    for module in ("dtcc.ir.printers", "dtcc.ir.text", "dtcc.ir.typecheck"):
         code = f"import {module}; import dtcc.ir; print(dtcc.ir.to_text(dtcc.ir.parse('leaf')))"
         done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                               check=False)

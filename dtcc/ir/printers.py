@@ -1,4 +1,4 @@
-"""Expression printers shared by every emitter and by the in-process closure compiler.
+"""Expression printers shared by the DSL text form, every emitter and the closure compiler.
 
 One printer per language family keeps the operation order identical everywhere: a binary
 operation's right operand is parenthesised whenever it is itself a binary operation of the
@@ -11,11 +11,9 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from dtcc.ir.nodes import BinOp, Call, Compare, Const, Expr, Neg, Var
+from dtcc.ir.semantics import ARITHMETIC, ATOM
 
-__all__ = ["format_float", "print_compare", "print_expr"]
-
-_PRECEDENCE = {"+": 1, "-": 1, "*": 2, "/": 2}
-_ATOM = 3
+__all__ = ["format_float", "precedence", "print_compare", "print_expr"]
 
 
 def format_float(value: float) -> str:
@@ -24,20 +22,22 @@ def format_float(value: float) -> str:
     return text if any(c in text for c in ".en") else f"{text}.0"
 
 
-def _precedence(expr: Expr) -> int:
-    match expr:
-        case BinOp(op=op):
-            return _PRECEDENCE[op]
-        case _:
-            return _ATOM
+def precedence(expr: Expr) -> int:
+    """How tightly ``expr`` binds as an operand: its operator's precedence, or ``ATOM``."""
+    return ARITHMETIC[expr.op].precedence if isinstance(expr, BinOp) else ATOM
 
 
 def print_expr(
     expr: Expr,
     var: Callable[[int], str],
     call: Callable[[str, list[str]], str] | None = None,
+    detach_constants: bool = False,
 ) -> str:
-    """Render an expression; ``var`` names input ``i``, ``call`` renders a function call."""
+    """Render an expression; ``var`` names input ``i``, ``call`` renders a function call.
+
+    ``detach_constants`` prints a negated constant as ``-(0.5)``: the DSL reads ``-0.5`` as
+    one literal, so its text form must keep ``Neg(Const(0.5))`` apart from ``Const(-0.5)``.
+    """
     render_call = call or (lambda fn, args: f"{fn}({', '.join(args)})")
 
     def go(node: Expr) -> str:
@@ -49,15 +49,16 @@ def print_expr(
             case Neg(operand=operand):
                 inner = go(operand)
                 # "--x" would be C's decrement operator: parenthesise a leading minus.
-                atom = _precedence(operand) == _ATOM and not inner.startswith("-")
+                atom = (precedence(operand) == ATOM and not inner.startswith("-")
+                        and not (detach_constants and isinstance(operand, Const)))
                 return f"-{inner}" if atom else f"-({inner})"
             case BinOp(op=op, left=left, right=right):
-                mine = _PRECEDENCE[op]
+                mine = ARITHMETIC[op].precedence
                 left_text = go(left)
-                if _precedence(left) < mine:
+                if precedence(left) < mine:
                     left_text = f"({left_text})"
                 right_text = go(right)
-                if _precedence(right) <= mine:
+                if precedence(right) <= mine:
                     right_text = f"({right_text})"
                 return f"{left_text} {op} {right_text}"
             case Call(fn=fn, args=args):

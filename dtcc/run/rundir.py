@@ -93,7 +93,20 @@ class RunDir:
         had_run = self.checkpoint.exists() or (self.path / MARKER).exists()
         foreign = [p.name for p in sorted(self.path.iterdir())
                    if p.name != MARKER and not _is_temporary(p.name)]
+        if foreign and not had_run and not force:  # refused before the marker is made
+            shown = ", ".join(foreign[:4]) + (", ..." if len(foreign) > 4 else "")
+            raise DtccError(str(self.path), f"is not empty and not a dtcc run ({shown}); "
+                            "choose another --out, or pass --force to write into it")
         self._acquire(kind)
+        try:
+            return self._start_or_resume(kind, config_text, fingerprint, resume, force,
+                                         legacy)
+        except BaseException:
+            self.close()
+            raise
+
+    def _start_or_resume(self, kind: str, config_text: str, fingerprint: str, resume: bool,
+                         force: bool, legacy: Legacy | None) -> Saved | None:
         self._clean_temporaries()
         self.kind, self.stamp = kind, fingerprint
         if resume:
@@ -101,14 +114,8 @@ class RunDir:
             write_text(self.log, _csv(saved.rows))
             return saved
         if self.checkpoint.exists() and not force:
-            self.close()
             raise DtccError(str(self.path), "already holds a run; pass --resume to continue "
                             "it, --force to start over, or choose another --out")
-        if foreign and not had_run and not force:
-            self.close()
-            shown = ", ".join(foreign[:4]) + (", ..." if len(foreign) > 4 else "")
-            raise DtccError(str(self.path), f"is not empty and not a dtcc run ({shown}); "
-                            "choose another --out, or pass --force to write into it")
         if force:
             self.checkpoint.unlink(missing_ok=True)
         write_text(self.config, config_text)

@@ -25,6 +25,7 @@ from dtcc.coevo.params import CoevoParams
 from dtcc.errors import ConfigError
 from dtcc.ge import GEParams
 from dtcc.rl import QParams
+from dtcc.validate import check_choice, check_int, check_number
 
 __all__ = [
     "CoevoParams",
@@ -60,6 +61,9 @@ class GrammarConfig:
     max_wraps: int = 0
     """Genotype wraps allowed during mapping (the thesis uses none)."""
 
+    def __post_init__(self) -> None:
+        check_int("grammar.max_wraps", self.max_wraps, low=0)
+
 
 @dataclass(frozen=True)
 class FitnessConfig:
@@ -74,8 +78,10 @@ class FitnessConfig:
     """With early stopping, the fitness: mean of all episodes (Algorithm 3) or last window."""
 
     def __post_init__(self) -> None:
-        _at_least("fitness.episodes", self.episodes, 1)
-        _at_least("fitness.early_stopping", self.early_stopping, 0)
+        check_int("fitness.episodes", self.episodes, low=1)
+        check_int("fitness.early_stopping", self.early_stopping, low=0)
+        check_choice("fitness.early_stopping_score", self.early_stopping_score,
+                     ("all", "window"))
 
 
 @dataclass(frozen=True)
@@ -88,8 +94,8 @@ class TestConfig:
     """Standard deviation of Gaussian noise added to every observation (Figures 3.13–3.15)."""
 
     def __post_init__(self) -> None:
-        _at_least("test.episodes", self.episodes, 1)
-        _at_least("test.noise", self.noise, 0.0)
+        check_int("test.episodes", self.episodes, low=1)
+        check_number("test.noise", self.noise, low=0.0)
 
 
 @dataclass(frozen=True)
@@ -106,9 +112,9 @@ class RunSettings:
     """Run directory (relative to the current directory)."""
 
     def __post_init__(self) -> None:
-        _at_least("run.seed", self.seed, 0)
-        _at_least("run.generations", self.generations, 0)
-        _at_least("run.workers", self.workers, 1)
+        check_int("run.seed", self.seed, low=0)
+        check_int("run.generations", self.generations, low=0)
+        check_int("run.workers", self.workers, low=1)
 
 
 @dataclass(frozen=True)
@@ -128,18 +134,22 @@ class RunConfig:
     """Directory relative paths in the config are resolved against (not written to TOML)."""
 
 
-def _at_least(where: str, value: float, low: float) -> None:
-    if value < low:
-        raise ConfigError(where, f"must be >= {low}, got {value}")
-
-
 _SECTIONS = ("task", "grammar", "ge", "qlearning", "fitness", "test", "run")
 _OPTIONAL = {"coevo": CoevoParams}
 """Sections that are ``None`` unless the TOML has them."""
 
 
-def _type_name(tp: Any) -> str:
-    return getattr(tp, "__name__", str(tp).replace("typing.", ""))
+def _describe(tp: Any) -> str:
+    """What a value of type ``tp`` is, in a config author's words ("a number or 'auto'")."""
+    origin = typing.get_origin(tp)
+    if origin is Literal:
+        return " or ".join(repr(a) for a in typing.get_args(tp))
+    if origin in (typing.Union, types.UnionType):
+        return " or ".join(_describe(a) for a in typing.get_args(tp) if a is not type(None))
+    names = {bool: "true or false", int: "an integer", float: "a number", str: "a string"}
+    if tp in names:
+        return names[tp]
+    return "a list" if origin is tuple else getattr(tp, "__name__", str(tp))
 
 
 def _coerce(value: Any, tp: Any, where: str) -> Any:
@@ -155,7 +165,7 @@ def _coerce(value: Any, tp: Any, where: str) -> Any:
                 return _coerce(value, option, where)
             except ConfigError:
                 continue
-        raise ConfigError(where, f"expected {_type_name(tp)}, got {value!r}")
+        raise ConfigError(where, f"expected {_describe(tp)}, got {value!r}")
     if origin is tuple:
         args = typing.get_args(tp)
         if not isinstance(value, list | tuple):
@@ -192,7 +202,7 @@ def _coerce_scalar(value: Any, tp: Any, where: str) -> Any:
         if not isinstance(value, str):
             raise ConfigError(where, f"expected a string, got {value!r}")
         return value
-    raise ConfigError(where, f"unsupported field type {_type_name(tp)}")
+    raise ConfigError(where, f"unsupported field type {_describe(tp)}")
 
 
 def _build(cls: type[Any], table: Any, where: str) -> Any:
@@ -205,10 +215,13 @@ def _build(cls: type[Any], table: Any, where: str) -> Any:
             known = ", ".join(sorted(names))
             raise ConfigError(f"{where}.{key}", f"unknown key (known: {known})")
     values = {k: _coerce(v, hints[k], f"{where}.{k}") for k, v in table.items()}
+    source = where.rpartition(": ")[0]
     try:
         return cls(**values)
-    except ConfigError:
-        raise
+    except ConfigError as exc:  # a range check names its key; say which file it is in too
+        if not source or exc.where.startswith(f"{source}: "):
+            raise
+        raise ConfigError(f"{source}: {exc.where}", exc.what) from None
     except (TypeError, ValueError) as exc:
         raise ConfigError(where, str(exc)) from exc
 
@@ -235,14 +248,27 @@ def read_toml(path: str | Path) -> dict[str, Any]:
         return tomllib.loads(file.read_text(encoding="utf-8"))
     except OSError as exc:
         raise ConfigError(str(file), f"cannot read ({exc.strerror})") from exc
+    except UnicodeDecodeError as exc:  # TOML is UTF-8 by definition
+        raise ConfigError(str(file), f"not UTF-8 text (byte 0x{exc.object[exc.start]:02x} at "
+                                     f"offset {exc.start}); save it as UTF-8") from None
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(str(file), f"not valid TOML ({exc})") from exc
 
 
 def load(path: str | Path) -> RunConfig:
-    """Read a TOML experiment file; relative paths in it resolve against its directory."""
+    """Read a TOML experiment file; relative paths in it resolve against its directory.
+
+    The file must name its environment (``[task] env``): every other setting has a
+    documented default, but an empty or mistyped file silently running a full default
+    CartPole search would mislead, so it is refused instead.
+    """
     file = Path(path)
-    return from_dict(read_toml(file), base_dir=str(file.resolve().parent), source=str(file))
+    data = read_toml(file)
+    task = data.get("task")
+    if not isinstance(task, dict) or "env" not in task:
+        raise ConfigError(f"{file}: task.env", 'missing; a config names the environment it '
+                          'learns in, e.g. [task] env = "CartPole-v1"')
+    return from_dict(data, base_dir=str(file.resolve().parent), source=str(file))
 
 
 def _toml_value(value: Any) -> str:

@@ -1,3 +1,5 @@
+import subprocess
+import sys
 import tomllib
 from pathlib import Path
 
@@ -91,3 +93,121 @@ def test_the_coevo_section_is_optional_and_absent_from_discrete_dumps(tmp_path: 
     file = tmp_path / "c.toml"
     file.write_text(dump_toml(continuous))
     assert load(file).coevo == continuous.coevo and "[coevo]" in file.read_text()
+
+
+THESIS_SWITCHES = {
+    ("ge", "replacement"): "parents",
+    ("qlearning", "always_bootstrap"): True,
+    ("qlearning", "ties"): "random",
+    ("qlearning", "visit_offset"): 1,
+    ("fitness", "early_stopping_score"): "all",
+}
+
+
+@pytest.mark.parametrize("path", RL_EXAMPLES, ids=lambda p: p.name)
+def test_every_thesis_config_states_the_thesis_method(path: Path) -> None:
+    # Explicitly in the file (not left to defaults), so a reader sees the method it runs.
+    raw = tomllib.loads(path.read_text())
+    for (section, key), value in THESIS_SWITCHES.items():
+        assert raw[section][key] == value, f"{path.name}: {section}.{key}"
+    if "coevo" in raw:
+        assert raw["coevo"]["clip"] is False
+    config = load(path)
+    assert (config.ge.replacement, config.qlearning.ties) == ("parents", "random")
+
+
+def test_defaults_are_the_thesis_method() -> None:
+    config = RunConfig()
+    for (section, key), value in THESIS_SWITCHES.items():
+        assert getattr(getattr(config, section), key) == value
+    assert from_dict({"coevo": {}}).coevo is not None
+    assert from_dict({"coevo": {}}).coevo.clip is False  # type: ignore[union-attr]
+
+
+def _write(tmp_path: Path, text: str | bytes) -> Path:
+    path = tmp_path / "c.toml"
+    if isinstance(text, bytes):
+        path.write_bytes(text)
+    else:
+        path.write_text(text)
+    return path
+
+
+ENV = '[task]\nenv = "CartPole-v1"\n'
+
+
+def test_a_config_that_is_not_utf8_is_one_clear_error(tmp_path: Path) -> None:
+    path = _write(tmp_path, ENV.encode() + b"# caf\xe9 au lait\n")
+    with pytest.raises(ConfigError) as info:
+        load(path)
+    assert str(info.value) == (f"{path}: not UTF-8 text (byte 0xe9 at offset 32); "
+                               "save it as UTF-8")
+
+
+@pytest.mark.parametrize("text", ["", "[run]\nseed = 3\n", "[task]\nfeatures = \"minmax\"\n"])
+def test_a_config_must_name_its_environment(tmp_path: Path, text: str) -> None:
+    path = _write(tmp_path, text)
+    with pytest.raises(ConfigError) as info:
+        load(path)
+    assert info.value.where == f"{path}: task.env" and "missing" in info.value.what
+    assert load(_write(tmp_path, ENV + text.replace("[task]\n", ""))).task.env == "CartPole-v1"
+
+
+@pytest.mark.parametrize(
+    ("body", "key", "what"),
+    [
+        ("[grammar]\nmax_wraps = -1\n", "grammar.max_wraps", "must be >= 0, got -1"),
+        ("[run]\nseed = -1\n", "run.seed", "must be >= 0, got -1"),
+        ("[ge]\nn_p = 1\n", "ge.n_p", "must be >= 2, got 1"),
+        ("[qlearning]\ndiscount = 1.5\n", "qlearning.discount", "probability in [0, 1]"),
+        ("[qlearning]\nvisit_offset = -1\n", "qlearning.visit_offset", "must be >= 0"),
+        ("[qlearning]\nties = \"last\"\n", "qlearning.ties", "must be one of 'random', 'first'"),
+        ("[fitness]\nepisodes = 0\n", "fitness.episodes", "must be >= 1, got 0"),
+        ("[test]\nnoise = -0.5\n", "test.noise", "must be >= 0.0, got -0.5"),
+        ("[coevo]\nselection = 0\n", "coevo.selection", "must be >= 1, got 0"),
+    ],
+)
+def test_range_errors_name_the_file_like_type_errors(tmp_path: Path, body: str, key: str,
+                                                     what: str) -> None:
+    path = _write(tmp_path, ENV + body)
+    with pytest.raises(ConfigError) as info:
+        load(path)
+    assert info.value.where == f"{path}: {key}"
+    assert what in info.value.what and "\n" not in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("value", "what"),
+    [("true", "expected a number or 'auto', got True"),
+     ('"fast"', "expected a number or 'auto', got 'fast'"),
+     ("[0.1]", "expected a number or 'auto', got [0.1]")],
+)
+def test_learning_rate_type_error_reads_as_a_number_or_auto(tmp_path: Path, value: str,
+                                                            what: str) -> None:
+    path = _write(tmp_path, ENV + f"[qlearning]\nlearning_rate = {value}\n")
+    with pytest.raises(ConfigError) as info:
+        load(path)
+    assert info.value.where == f"{path}: qlearning.learning_rate"
+    assert info.value.what == what and "Union" not in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("body", "args", "fragment"),
+    [
+        (ENV.encode() + b"# \xff\n", (), "not UTF-8 text (byte 0xff"),
+        (b"", (), "task.env: missing"),
+        (ENV.encode() + b"[run]\nseed = -1\n", (), "c.toml: run.seed: must be >= 0, got -1"),
+        (ENV.encode(), ("--seed", "-1"), "run.seed: must be >= 0, got -1"),
+        (ENV.encode() + b"[grammar]\nmax_wraps = -1\n", (), "grammar.max_wraps: must be >= 0"),
+    ],
+)
+def test_the_cli_refuses_bad_configs_with_one_line(tmp_path: Path, body: bytes,
+                                                   args: tuple[str, ...], fragment: str) -> None:
+    path = _write(tmp_path, body)
+    done = subprocess.run([sys.executable, "-m", "dtcc.cli", "evolve", str(path), "--quiet",
+                           "--out", str(tmp_path / "run"), *args],
+                          capture_output=True, text=True, timeout=120)
+    lines = done.stderr.strip().splitlines()
+    assert done.returncode == 2 and len(lines) == 1, done.stderr
+    assert lines[0].startswith("dtcc: error: ") and fragment in lines[0], lines[0]
+    assert not (tmp_path / "run").exists()

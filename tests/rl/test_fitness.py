@@ -13,6 +13,7 @@ from dtcc.rl import (
     EarlyStopping,
     Evaluator,
     QParams,
+    TrainResult,
     episode_seeds,
     evaluate_greedy,
     generator,
@@ -221,3 +222,22 @@ def test_lunar_lander_thesis_setup_runs() -> None:
     assert len(result.q) == 2 and all(len(row) == 4 for row in result.q)
     assert result.steps == sum(map(sum, result.visits)) > 0
     assert result.fitness == statistics.fmean(result.returns)
+
+
+def test_random_ties_come_from_the_episode_seed_and_spread_over_the_actions() -> None:
+    # Q0 = 0 and ε = 0: the one leaf's first choice is a pure tie. With ties "first" it is
+    # always action 0 (pushing left for good, as unvisited LunarLander leaves did); at
+    # random it depends on the seed -- and only on it.
+    params = QParams(epsilon=0.0, learning_rate="auto", q_low=0.0, q_high=0.0)
+    lowest = QParams(epsilon=0.0, learning_rate="auto", q_low=0.0, q_high=0.0, ties="first")
+    one_leaf = Leaf(0, Learned())
+
+    def first_action(result: TrainResult) -> int:
+        return 0 if result.visits[0][0] else 1
+
+    assert {first_action(train(one_leaf, CART, lowest, 1, s)) for s in range(8)} == {0}
+    runs = [train(one_leaf, CART, params, 1, s) for s in range(8)]
+    assert {first_action(r) for r in runs} == {0, 1}
+    with Evaluator(CART, params, n_episodes=1) as evaluator:  # a worker's reused evaluator
+        evaluator.train(OMEGA, 99)
+        assert [evaluator.train(one_leaf, s) for s in range(8)] == runs

@@ -31,8 +31,6 @@ from dtcc.validate import check_int, check_number
 __all__ = ["DOCUMENT", "FORMAT", "check", "parse"]
 
 FORMAT: Final = "dtcc.policy/1"
-MAX_INT: Final = 2**62
-"""No count, index or seed in a policy is larger; bigger is a typo or a forged file."""
 
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 _LEAF_KEY = re.compile(r"0|[1-9][0-9]{0,17}")
@@ -93,10 +91,10 @@ class Number(Field):
 
 @dataclass(frozen=True)
 class Integer(Field):
-    """An integer in ``[low, high]`` (``high`` defaults to ``MAX_INT``)."""
+    """An integer in ``[low, high]`` (no ``high``: ``check_int``'s cap of 2**62)."""
 
     low: int = 0
-    high: int = MAX_INT
+    high: int | None = None
     null: bool = False
 
     def check(self, value: Any, where: str) -> None:

@@ -149,11 +149,25 @@ class TabularGenerations:
         if self.scorer is None:
             raise RuntimeError("the scorer is attached when the executor exists")
         rng = generation_rng(self.config.run.seed, self.search.next_generation)
-        scores, count = self.scorer(self.search.ask(rng), executor)
+        genotypes = self.search.ask(rng)
+        scores, _ = self.scorer(genotypes, executor)
+        count = self._new_trees(genotypes)
         on_result(count)
         self.search.tell(scores)
         assert self.search.population is not None
         return _log_row(self.config, self.search.population, count)
+
+    def _new_trees(self, genotypes: Ints) -> int:
+        """Distinct trees asked that the population does not hold: the log's evaluations.
+
+        A function of the search state alone, so the column is the same whether or not the
+        run was resumed (the scorer's cache, which may skip even more work, is not).
+        """
+        assert self.scorer is not None
+        phenotype = self.scorer.phenotype
+        held = set() if self.search.population is None else {
+            phenotype(g) for g in self.search.population.genotypes}
+        return len({phenotype(g) for g in genotypes} - held - {None})
 
     def state(self) -> dict[str, Any]:
         """The population."""

@@ -170,3 +170,31 @@ def test_regression_and_grouped_threshold_agreement(tmp_path: Path) -> None:
         assert {exams[i] for i in np.flatnonzero(prepared.fold_of_row == fold)}.isdisjoint(
             {exams[i] for i in np.flatnonzero(prepared.fold_of_row != fold)})
     assert "double policy_predict(const double x[" in (tmp_path / "run" / "policy.h").read_text()
+
+
+def _tabular_toml(tmp_path: Path, n_p: int = 40, generations: int = 4, out: str = "run"
+                  ) -> Path:
+    """The short breast-cancer config as a TOML file the CLI can run."""
+    from dtcc.tabular.config import dump_toml
+
+    data = config(n_p=n_p, generations=generations)
+    data.setdefault("run", {})["out"] = str(tmp_path / out)
+    path = tmp_path / f"{out}.toml"
+    path.write_text(dump_toml(from_dict(data)))
+    return path
+
+
+@pytest.mark.e2e
+def test_sigkill_then_resume_ends_identical(tmp_path: Path) -> None:
+    from dtcc.cli import main
+    from tests.runs import final_state, kill_after_first_checkpoint
+
+    reference = _tabular_toml(tmp_path, n_p=60, generations=30, out="ref")
+    assert main(["evolve", str(reference), "--quiet"]) == 0
+    killed = _tabular_toml(tmp_path, n_p=60, generations=30, out="killed")
+    done = kill_after_first_checkpoint(killed, tmp_path / "killed" / "checkpoint.json")
+    assert done < 31
+    assert main(["evolve", str(killed), "--resume", "--quiet"]) == 0
+    assert final_state(tmp_path / "ref") == final_state(tmp_path / "killed")
+    assert same_policy(tmp_path / "ref" / "best.policy.json",
+                       tmp_path / "killed" / "best.policy.json")

@@ -26,7 +26,7 @@ from dtcc.ir.walk import leaves
 from dtcc.metrics import summary
 from dtcc.policy import LeafStats, Policy
 from dtcc.tabular.data import read_csv
-from dtcc.tabular.scoring import Data
+from dtcc.tabular.objectives import Data
 from dtcc.tabular.vector import leaf_ids, predict, program_leaf_ids
 from dtcc.tasks.tabular import Problem, TabularTask
 

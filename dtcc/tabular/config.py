@@ -17,7 +17,7 @@ from typing import Any, Literal
 
 from dtcc.config import _build, _toml_value, read_toml
 from dtcc.errors import ConfigError
-from dtcc.tabular.scoring import Objective
+from dtcc.tabular.objectives import Objective
 from dtcc.tasks.tabular import Problem
 
 __all__ = ["FitnessSettings", "GrammarSettings", "RunSettings", "SearchSettings",

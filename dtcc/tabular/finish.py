@@ -32,10 +32,10 @@ from dtcc.policy import Policy
 from dtcc.tabular.build import make_policy, table_metrics
 from dtcc.tabular.config import TabularConfig
 from dtcc.tabular.nsga2 import non_dominated_sort
+from dtcc.tabular.objectives import INVALID, Objective, metric_value
 from dtcc.tabular.plots import leaf_histograms, pareto_plot
 from dtcc.tabular.problem import Part, Prepared, numeric_predictions
-from dtcc.tabular.scoring import INVALID, Objective, metric_value
-from dtcc.tabular.search import Population
+from dtcc.tabular.search import ScoredPopulation
 from dtcc.tabular.vector import leaf_ids, predict
 
 __all__ = ["TabularOutcome", "finish"]
@@ -55,7 +55,7 @@ class TabularOutcome:
     log: list[dict[str, Any]] = field(default_factory=list)
 
 
-def _front(pop: Population, phenotype: Callable[[Ints], str | None],
+def _front(pop: ScoredPopulation, phenotype: Callable[[Ints], str | None],
            config: TabularConfig) -> list[tuple[str, Ints, NDArray[np.float64]]]:
     """The first front, one tree per score vector, best by the selected objective first."""
     valid = np.flatnonzero(pop.scores[:, 0] > INVALID)
@@ -131,7 +131,7 @@ def _axis(objective: Objective, config: TabularConfig) -> str:
     return f"{objective.name} (training, {config.fitness.aggregate} fold)"
 
 
-def _plots(config: TabularConfig, pop: Population, front: list[dict[str, Any]],
+def _plots(config: TabularConfig, pop: ScoredPopulation, front: list[dict[str, Any]],
            best: Policy, prepared: Prepared, run_dir: Path) -> None:
     objectives = config.objectives
     valid = pop.scores[pop.scores[:, 0] > INVALID]
@@ -154,7 +154,7 @@ def _plots(config: TabularConfig, pop: Population, front: list[dict[str, Any]],
                     f"{prepared.task.id}: training rows per leaf")
 
 
-def finish(config: TabularConfig, prepared: Prepared, grammar: Grammar, pop: Population,
+def finish(config: TabularConfig, prepared: Prepared, grammar: Grammar, pop: ScoredPopulation,
            rows: list[dict[str, Any]], run_dir: Path,
            phenotype: Callable[[Ints], str | None], command: str = "") -> TabularOutcome:
     """Write the front, the best and simplified policies, compiled code, plots, metrics."""

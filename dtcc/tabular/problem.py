@@ -23,11 +23,11 @@ from dtcc.passes import merge
 from dtcc.tabular.config import TabularConfig
 from dtcc.tabular.data import Table, class_order, read_csv
 from dtcc.tabular.folds import assign_folds
-from dtcc.tabular.scoring import INVALID, Data, aggregate, fold_scores
+from dtcc.tabular.objectives import INVALID, Data, aggregate, fold_scores
 from dtcc.tabular.vector import leaf_ids, minmax, predict
 from dtcc.tasks.tabular import TabularTask, input_names
 
-__all__ = ["FOLD_SPAWN_KEY", "Evaluator", "Part", "Prepared", "encode", "numeric_predictions",
+__all__ = ["FOLD_SPAWN_KEY", "TableEvaluator", "Part", "Prepared", "encode", "numeric_predictions",
            "prepare"]
 
 FOLD_SPAWN_KEY = (3,)
@@ -169,7 +169,7 @@ def prepare(config: TabularConfig) -> Prepared:
                     folds, fold_of_row)
 
 
-class Evaluator:
+class TableEvaluator:
     """Phenotype text → signed, fold-aggregated objective scores (one worker's state)."""
 
     def __init__(self, config: TabularConfig, prepared: Prepared) -> None:

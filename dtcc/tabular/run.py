@@ -19,8 +19,8 @@ Layout of a run directory::
     pareto.png, leaves.png, policy.py, policy.h, policy.c, policy.md
 
 The run is the framework's seams composed: ``TableSearch`` (best-wise GE or NSGA-II) as the
-Search, ``dtcc.tabular.problem.Evaluator`` (vectorised fold scores) as the Evaluator behind
-``map_jobs``, and ``dtcc.run.RunDir`` with ``drive`` for the directory and the loop.
+Search, ``dtcc.tabular.problem.TableEvaluator`` (vectorised fold scores) as the Evaluator
+behind ``map_jobs``, and ``dtcc.run.RunDir`` with ``drive`` for the directory and the loop.
 
 Determinism: the folds come from ``SeedSequence(seed, spawn_key=(3,))`` and generation
 ``g`` breeds from ``(0, g)``; evaluation draws nothing, so the result is the same for any
@@ -49,9 +49,9 @@ from dtcc.tabular.config import TabularConfig, dump_toml, from_dict, load_tabula
 from dtcc.tabular.finish import TabularOutcome, finish
 from dtcc.tabular.grammar import table_grammar
 from dtcc.tabular.nsga2 import non_dominated_sort
-from dtcc.tabular.problem import Evaluator, Prepared, prepare
-from dtcc.tabular.scoring import INVALID
-from dtcc.tabular.search import Population, TableSearch, generation_rng
+from dtcc.tabular.objectives import INVALID
+from dtcc.tabular.problem import Prepared, TableEvaluator, prepare
+from dtcc.tabular.search import ScoredPopulation, TableSearch, generation_rng
 from dtcc.workspace import resolve_grammar
 
 __all__ = ["KIND", "TabularOutcome", "evolve_tabular", "resolve_config"]
@@ -95,7 +95,7 @@ def _grammar(config: TabularConfig, prepared: Prepared, run_dir: Path) -> Gramma
         write_text(path, text)
     grammar = load(path, bindings=task.bindings)
     rng = np.random.default_rng(0)
-    evaluator = Evaluator(config, prepared)
+    evaluator = TableEvaluator(config, prepared)
     for _ in range(32):  # a grammar that cannot describe this task fails now, not mid-run
         evaluator.tree(grammar.sample(rng))
     return grammar
@@ -178,7 +178,7 @@ class TabularGenerations:
         return "  ".join(f"{o.name} {row[f'best_{o.name}']:.4g}" for o in self.config.objectives)
 
 
-def _log_row(config: TabularConfig, pop: Population, evaluations: int) -> dict[str, Any]:
+def _log_row(config: TabularConfig, pop: ScoredPopulation, evaluations: int) -> dict[str, Any]:
     valid = pop.scores[:, 0] > INVALID
     row: dict[str, Any] = {}
     for j, objective in enumerate(config.objectives):
@@ -213,7 +213,7 @@ def _restore(config: TabularConfig, saved: Saved | None) -> TableSearch:
     multi = config.multi_objective
     if saved is None:
         return TableSearch(config.search, multi)
-    population = Population.from_state(saved.part("search"), config.search,
+    population = ScoredPopulation.from_state(saved.part("search"), config.search,
                                        len(config.objectives))
     return TableSearch(config.search, multi, population)
 
@@ -274,7 +274,7 @@ def evolve_tabular(config: TabularConfig | Mapping[str, Any] | str | Path,
         if reporter is None and progress is not None:
             reporter = _ProgressReporter(progress)
         drive(steps, run_dir, rows, resolved.search.generations + 1,
-              lambda: make_executor(resolved.run.workers, Evaluator, (resolved, prepared)),
+              lambda: make_executor(resolved.run.workers, TableEvaluator, (resolved, prepared)),
               reporter, clock)
         population = steps.search.population
         if population is None:

@@ -26,7 +26,7 @@ from dtcc.ge import as_population, one_point, random_population, replace_parents
 from dtcc.tabular.config import SearchSettings
 from dtcc.tabular.nsga2 import best_wise, crowded_tournament, survivors
 
-__all__ = ["STATE_FORMAT", "Population", "TableSearch", "breed", "generation_rng", "initial",
+__all__ = ["STATE_FORMAT", "ScoredPopulation", "TableSearch", "breed", "generation_rng", "initial",
            "merge"]
 
 STATE_FORMAT = "dtcc.tabular.search/1"
@@ -41,7 +41,7 @@ def generation_rng(seed: int, generation: int) -> np.random.Generator:
 
 
 @dataclass(frozen=True)
-class Population:
+class ScoredPopulation:
     """Genotypes, their signed scores, and how many offspring generations are merged."""
 
     genotypes: Ints
@@ -55,7 +55,7 @@ class Population:
 
     @staticmethod
     def from_state(state: Mapping[str, Any], settings: SearchSettings,
-                   objectives: int) -> Population:
+                   objectives: int) -> ScoredPopulation:
         """Rebuild from ``state``; every shape problem is a ``ConfigError``."""
         where = "checkpoint: search"
         if not isinstance(state, Mapping) or state.get("format") != STATE_FORMAT:
@@ -69,7 +69,7 @@ class Population:
             raise ConfigError(where, f"corrupted ({exc})") from None
         if genotypes.shape[0] != settings.n_p or scores.shape != (settings.n_p, objectives):
             raise ConfigError(where, "population or scores do not match the configuration")
-        return Population(genotypes, scores, generation)
+        return ScoredPopulation(genotypes, scores, generation)
 
 
 def initial(settings: SearchSettings, rng: np.random.Generator) -> Ints:
@@ -77,7 +77,7 @@ def initial(settings: SearchSettings, rng: np.random.Generator) -> Ints:
     return random_population(settings.n_p, settings.genotype_length, settings.codon_max, rng)
 
 
-def breed(population: Population, settings: SearchSettings, multi: bool,
+def breed(population: ScoredPopulation, settings: SearchSettings, multi: bool,
           rng: np.random.Generator) -> tuple[Ints, Ints]:
     """Offspring of the next generation and the parent slot each came from.
 
@@ -94,25 +94,25 @@ def breed(population: Population, settings: SearchSettings, multi: bool,
     return offspring, parents
 
 
-def merge(population: Population, parents: Ints, offspring: Ints, scores: Floats,
-          multi: bool) -> Population:
+def merge(population: ScoredPopulation, parents: Ints, offspring: Ints, scores: Floats,
+          multi: bool) -> ScoredPopulation:
     """Replacement: NSGA-II survival over parents + offspring, or the thesis' parent rule."""
     if multi:
         genotypes = np.vstack([population.genotypes, offspring])
         union = np.vstack([population.scores, scores])
         keep = survivors(union, population.genotypes.shape[0])
-        return Population(genotypes[keep], union[keep], population.generation + 1)
+        return ScoredPopulation(genotypes[keep], union[keep], population.generation + 1)
     protected = np.zeros(population.genotypes.shape[0], dtype=np.bool_)
     kept, fitness = replace_parents(population.genotypes, population.scores[:, 0], parents,
                                     offspring, scores[:, 0], protected)
-    return Population(kept, fitness[:, None].copy(), population.generation + 1)
+    return ScoredPopulation(kept, fitness[:, None].copy(), population.generation + 1)
 
 
 class TableSearch:
     """Ask/tell over the population: ask the next genotypes, tell their signed scores."""
 
     def __init__(self, settings: SearchSettings, multi: bool,
-                 population: Population | None = None) -> None:
+                 population: ScoredPopulation | None = None) -> None:
         self.settings, self.multi, self.population = settings, multi, population
         self._asked: tuple[Ints, Ints | None] | None = None
 
@@ -137,7 +137,7 @@ class TableSearch:
         genotypes, parents = self._asked
         self._asked = None
         if self.population is None or parents is None:
-            self.population = Population(genotypes, scores, 0)
+            self.population = ScoredPopulation(genotypes, scores, 0)
         else:
             self.population = merge(self.population, parents, genotypes, scores, self.multi)
 

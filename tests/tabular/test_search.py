@@ -8,15 +8,15 @@ import pytest
 from dtcc.errors import ConfigError
 from dtcc.tabular.config import SearchSettings
 from dtcc.tabular.nsga2 import non_dominated_sort
-from dtcc.tabular.search import Population, breed, generation_rng, initial, merge
+from dtcc.tabular.search import ScoredPopulation, breed, generation_rng, initial, merge
 
 SETTINGS = SearchSettings(n_p=8, genotype_length=6, codon_max=50)
 
 
-def population(objectives: int, seed: int = 0) -> Population:
+def population(objectives: int, seed: int = 0) -> ScoredPopulation:
     genotypes = initial(SETTINGS, generation_rng(seed, 0))
     scores = np.random.default_rng(seed).random((SETTINGS.n_p, objectives))
-    return Population(genotypes, scores, 0)
+    return ScoredPopulation(genotypes, scores, 0)
 
 
 def test_single_objective_pairs_the_best_and_never_loses_fitness() -> None:
@@ -45,16 +45,17 @@ def test_breeding_depends_on_seed_and_generation_only() -> None:
     pop = population(2)
     a, _ = breed(pop, SETTINGS, True, generation_rng(1, pop.generation + 1))
     b, _ = breed(pop, SETTINGS, True, generation_rng(1, pop.generation + 1))
-    c, _ = breed(Population(pop.genotypes, pop.scores, 5), SETTINGS, True, generation_rng(1, 6))
+    later = ScoredPopulation(pop.genotypes, pop.scores, 5)
+    c, _ = breed(later, SETTINGS, True, generation_rng(1, 6))
     assert np.array_equal(a, b) and not np.array_equal(a, c)
 
 
 def test_state_round_trip_and_shape_check() -> None:
     pop = population(2)
-    back = Population.from_state(pop.state(), SETTINGS, 2)
+    back = ScoredPopulation.from_state(pop.state(), SETTINGS, 2)
     assert np.array_equal(back.genotypes, pop.genotypes) and np.array_equal(back.scores,
                                                                             pop.scores)
     with pytest.raises(ConfigError, match="do not match"):
-        Population.from_state(pop.state(), SETTINGS, 3)
+        ScoredPopulation.from_state(pop.state(), SETTINGS, 3)
     with pytest.raises(ConfigError, match="not a"):
-        Population.from_state({"format": "x"}, SETTINGS, 2)
+        ScoredPopulation.from_state({"format": "x"}, SETTINGS, 2)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from dtcc.errors import ConfigError
-from dtcc.tabular.scoring import Data, Objective, aggregate, fold_scores, metric_value
+from dtcc.tabular.objectives import Data, Objective, aggregate, fold_scores, metric_value
 
 CLASSES = np.array([0, 0, 1, 1, 2, 2, 0, 1], dtype=np.int64)
 DATA = Data(CLASSES, CLASSES.astype(np.float64),

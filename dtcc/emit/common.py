@@ -21,6 +21,7 @@ from dtcc.emit.names import Namer
 from dtcc.ir import walk
 from dtcc.ir.features import StageCode, stage_for
 from dtcc.ir.leaves import resolve_leaves
+from dtcc.ir.limits import check_depth
 from dtcc.ir.nodes import Action, Compare, Leaf, Split, Tree
 from dtcc.ir.printers import print_expr
 from dtcc.ir.program import InputSpec, Program
@@ -65,12 +66,14 @@ def resolve(policy: Policy) -> Program:
     """The policy's program with every ``Learned()`` leaf replaced by its recorded action.
 
     Raises:
-        DtccError: a learned leaf has no recorded action, the result does not type-check, or
-            the feature stage cannot be emitted (unknown kind, infinite or empty bounds).
+        DtccError: a learned leaf has no recorded action, the tree is deeper than
+            ``dtcc.ir.limits`` allows, the result does not type-check, or the feature stage
+            cannot be emitted (unknown kind, infinite or empty bounds).
     """
     program = policy.program
     actions = {leaf_id: stats.action for leaf_id, stats in policy.leaves.items()}
     tree = resolve_leaves(program.tree, actions, slots=program.outputs.kind == "continuous")
+    check_depth(tree, "tree")
     typecheck(tree, program.signature)
     stage_for(program.features.kind, program.inputs)
     return replace(program, tree=tree)

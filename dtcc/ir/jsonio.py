@@ -31,6 +31,7 @@ from __future__ import annotations
 from typing import Any, Final, TypeAlias, cast
 
 from dtcc.errors import IRError
+from dtcc.ir.limits import MAX_EXPR_DEPTH, DepthError, check_depth, check_expr_depth
 from dtcc.ir.nodes import (
     ARITH_OPS,
     COMPARE_OPS,
@@ -184,9 +185,11 @@ def _tag(obj: object, path: str, tags: tuple[str, ...]) -> str:
 def expr_from_json(obj: object, path: str = "expr") -> Expr:
     """Read one expression; raises ``IRError`` at ``path`` (a JSON path) when malformed."""
     try:
-        return _expr(obj, path)
+        expr = _expr(obj, path)
     except RecursionError:
-        raise IRError("expression nested too deeply", where=path) from None
+        raise DepthError(f"expression nested too deeply; dtcc's limit is {MAX_EXPR_DEPTH} "
+                         "levels (dtcc.ir.limits.MAX_EXPR_DEPTH)", where=path) from None
+    return check_expr_depth(expr, path)
 
 
 def _expr(obj: object, path: str) -> Expr:
@@ -268,4 +271,4 @@ def from_json(obj: object, path: str = "tree") -> Tree:
             stack.append((None, where, compare_from_json(node["if"], f"{where}.if")))
             stack.append((node["else"], f"{where}.else", None))
             stack.append((node["then"], f"{where}.then", None))
-    return built[0]
+    return check_depth(built[0], path)

@@ -24,6 +24,7 @@ from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from dtcc.errors import IRError
+from dtcc.ir.limits import check_depth, check_expr_depth
 from dtcc.ir.nodes import (
     Action,
     BinOp,
@@ -265,11 +266,12 @@ def parse(text: str, task: Signature | None = None) -> Tree:
 
     Raises:
         IRError: ``line:column: what near "…^…"`` for text that does not parse or does not
-            fit the task.
+            fit the task; ``DepthError`` for a tree deeper than ``dtcc.ir.limits`` allows.
     """
     tree = _run(text, task, "policy")
     if not isinstance(tree, Leaf | Split):  # the grammar's start rule only yields trees
         raise IRError(f"not a tree: {type(tree).__name__}")
+    check_depth(tree)
     if task is not None:
         typecheck(tree, task)
     return tree
@@ -280,7 +282,7 @@ def parse_expr(text: str, task: Signature | None = None) -> Expr:
     expr = _run(text, task, "expression")
     if isinstance(expr, Leaf | Split):
         raise IRError(f"not an expression: {type(expr).__name__}")
-    return expr
+    return check_expr_depth(expr)
 
 
 # --- syntax errors -------------------------------------------------------------------------

@@ -1,4 +1,4 @@
-"""Evolved trees nest hundreds of splits deep: no stage may hit Python's recursion limit."""
+"""Deep trees: in memory every IR stage is iterative; at load, the documented limits hold."""
 
 from __future__ import annotations
 
@@ -24,6 +24,7 @@ from dtcc.ir import (
     to_text,
     typecheck,
 )
+from dtcc.ir.limits import MAX_SPLIT_DEPTH, DepthError
 from dtcc.ir.program import Signature
 from dtcc.ir.walk import leaves
 
@@ -67,9 +68,12 @@ def test_deep_tree_through_every_stage(build: Callable[[int], Tree]) -> None:
     assert [leaf.id for leaf in leaves(tree)] == list(range(DEPTH + 1))
     limit = sys.getrecursionlimit()
     for text in (to_text(tree), to_text(tree, indent=True)):
-        assert same(parse(text), tree)
-        assert same(parse(text, TASK), tree)
-    assert same(from_json(to_json(tree)), tree)
+        with pytest.raises(DepthError, match="more than 200 splits"):
+            parse(text)
+        with pytest.raises(DepthError, match="more than 200 splits"):
+            parse(text, TASK)
+    with pytest.raises(DepthError, match="more than 200 splits"):
+        from_json(to_json(tree))
     typecheck(tree, TASK)
     assert interpret(tree, (1e9, -1e9)).id == DEPTH  # the last leaf of both chains
     assert sys.getrecursionlimit() == limit
@@ -86,7 +90,7 @@ def test_deep_interpretation_hand_checked() -> None:
 
 
 def test_realistic_depth_survives_json_text() -> None:
-    # stdlib json recurses once per nested object (limit ~990 levels), so files are checked
-    # at the depth a 1024-codon genotype can reach; deeper trees are still fine in memory.
-    tree = else_chain(300)
+    # At the documented limit, a tree reads back from JSON and from text.
+    tree = else_chain(MAX_SPLIT_DEPTH)
     assert same(from_json(json.loads(json.dumps(to_json(tree)))), tree)
+    assert same(parse(to_text(tree)), tree)

@@ -13,6 +13,11 @@ complete ``dtcc evolve CONFIG --seed S --out DIR --quiet`` in a subprocess, exac
 user runs; the figures come from the run's ``best.policy.json`` metrics and the wall time
 of the subprocess.
 
+Runs go seed by seed (every task and setting for seed 0, then seed 1, …) and the results
+file is rewritten after each one, so an interrupted benchmark still holds balanced, complete
+rows; ``--reuse`` takes a run whose directory already holds its ``fidelity.run.json``
+(figures and wall time, written when it finished) instead of running it again.
+
 The results go to ``benchmarks/results/fidelity.json``; if that file already exists it is
 only replaced with ``--write`` (otherwise the scratch copy under ``runs/benchmarks/results/``
 is written), so trying the benchmark never changes a published figure.
@@ -61,8 +66,10 @@ def improved_toml(config: Path) -> str:
     """
     text = config.read_text(encoding="utf-8")
     for key, value in IMPROVED.items():
-        text, hits = re.subn(rf"(?m)^{key} = [^#\n]*?(\s*#.*)?$",
-                             lambda m, k=key, v=value: f"{k} = {v}{m.group(1) or ''}", text)
+        def swap(match: re.Match[str], key: str = key, value: str = value) -> str:
+            return f"{key} = {value}{match.group(1) or ''}"
+
+        text, hits = re.subn(rf"(?m)^{key} = [^#\n]*?(\s*#.*)?$", swap, text)
         if hits != 1 and not (key == "clip" and "[coevo]" not in text):
             raise SystemExit(f"{config}: expected one '{key} = ...' line, found {hits}")
     return text
@@ -94,9 +101,12 @@ def evolve(config: Path, seed: int, out: Path) -> float:
                      f"{done.stderr[-2000:]}")
 
 
-def run_one(task: str, setting: str, seed: int) -> dict[str, Any]:
+def run_one(task: str, setting: str, seed: int, reuse: bool) -> dict[str, Any]:
     """Evolve one (task, setting, seed) and read its best policy's metrics."""
     base = WORK / task / setting
+    sidecar = base / f"seed{seed}" / "fidelity.run.json"
+    if reuse and sidecar.exists():
+        return dict(json.loads(sidecar.read_text()))
     base.mkdir(parents=True, exist_ok=True)
     config = TASKS[task]
     if setting == "improved":
@@ -106,9 +116,11 @@ def run_one(task: str, setting: str, seed: int) -> dict[str, Any]:
     out = base / f"seed{seed}"
     seconds = evolve(config, seed, out)
     metrics = json.loads((out / "best.policy.json").read_text())["metrics"]
-    return {"seed": seed, "test_mean": metrics["test_mean"],
-            "solved_share": metrics["solved_share"], "complexity_M": metrics["complexity_M"],
-            "train_mean": metrics["train_mean"], "seconds": round(seconds, 1)}
+    row = {"seed": seed, "test_mean": metrics["test_mean"],
+           "solved_share": metrics["solved_share"], "complexity_M": metrics["complexity_M"],
+           "train_mean": metrics["train_mean"], "seconds": round(seconds, 1)}
+    sidecar.write_text(json.dumps(row) + "\n")
+    return row
 
 
 def summary(rows: list[dict[str, Any]]) -> dict[str, dict[str, float]]:
@@ -138,25 +150,35 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--tasks", nargs="+", choices=sorted(TASKS), default=list(TASKS))
+    parser.add_argument("--reuse", action="store_true",
+                        help="take finished runs (fidelity.run.json present) as they are")
     add_write_flag(parser)
     args = parser.parse_args(argv)
     if any(seed < 0 for seed in args.seeds):
         parser.error("seeds must be >= 0")
-    results: dict[str, Any] = {}
-    for task in args.tasks:
-        results[task] = {}
-        for setting in ("thesis", "improved"):
-            rows = []
-            for seed in args.seeds:
-                rows.append(run_one(task, setting, seed))
-                print(f"{task} {setting} seed {seed}: {rows[-1]}", flush=True)
-            results[task][setting] = {"runs": rows, "summary": summary(rows)}
+    write = args.write or not (TRACKED / NAME).exists()
+    rows: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    for seed in args.seeds:
+        for task in args.tasks:
+            for setting in ("thesis", "improved"):
+                rows.setdefault((task, setting), []).append(
+                    run_one(task, setting, seed, args.reuse))
+                print(f"{task} {setting} seed {seed}: {rows[task, setting][-1]}", flush=True)
+                results = {t: {s: {"runs": r, "summary": summary(r)}
+                               for (t2, s), r in rows.items() if t2 == t} for t in args.tasks
+                           if any(t2 == t for t2, _ in rows)}
+                save(NAME, record(argv, args.tasks, results), write)
     print(table(results))
-    data = {"command": "python benchmarks/fidelity.py " + " ".join(argv or sys.argv[1:]),
-            "configs": {t: str(TASKS[t].relative_to(ROOT)) for t in args.tasks},
+
+
+def record(argv: list[str] | None, tasks: list[str], results: dict[str, Any]
+           ) -> dict[str, Any]:
+    """The results file's content."""
+    return {"command": "python benchmarks/fidelity.py " + " ".join(argv or sys.argv[1:]),
+            "configs": {t: str(TASKS[t].relative_to(ROOT)) for t in tasks},
             "improved_switches": IMPROVED, "results": results,
-            "std_note": "std is the population std over seeds", "provenance": provenance()}
-    save(NAME, data, args.write or not (TRACKED / NAME).exists())
+            "std_note": "std is the population std over seeds; wall seconds are on 2 shared, "
+                        "busy cores", "provenance": provenance()}
 
 
 if __name__ == "__main__":

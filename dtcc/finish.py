@@ -27,7 +27,7 @@ from dtcc.ir.walk import depth, leaves, splits
 from dtcc.metrics import complexity
 from dtcc.plots import actions_plot, fitness_plot
 from dtcc.policy import LeafStats, Policy
-from dtcc.resources import grammars_dir
+from dtcc.resources import grammar_path
 from dtcc.rl import TestResult, greedy, resolve_leaves
 from dtcc.run import LogRows, RunDir
 from dtcc.scoring import test_policy
@@ -89,9 +89,11 @@ def grammar_label(path: str | None) -> str:
     """
     if path is None:
         return "<string>"
+    # Compared file to file: an installed package's grammars directory may be a
+    # MultiplexedPath, whose str() is not a path at all.
     file = Path(path).resolve()
-    shipped = Path(str(grammars_dir())).resolve()
-    return file.name if file.parent == shipped else str(path)
+    shipped = grammar_path(file.name)
+    return file.name if shipped.is_file() and shipped.resolve() == file else str(path)
 
 
 def _provenance(config: RunConfig, grammar: Grammar, best: Best, command: str) -> dict[str, Any]:

@@ -47,3 +47,14 @@ def test_evolve_writes_simplified_policy_and_code(tmp_path: Path) -> None:
                             "-c", "policy.c", "-o", "policy.o"], cwd=run, capture_output=True,
                            text=True)
     assert build.returncode == 0, build.stderr
+
+
+def test_provenance_names_a_shipped_grammar_by_file_name(tmp_path: Path) -> None:
+    from dtcc.finish import grammar_label
+    from dtcc.resources import grammar_path
+
+    shipped = grammar_path("cartpole_orthogonal.bnf")
+    assert grammar_label(str(shipped)) == "cartpole_orthogonal.bnf"
+    copy = tmp_path / "cartpole_orthogonal.bnf"
+    copy.write_text(shipped.read_text())
+    assert grammar_label(str(copy)) == str(copy)

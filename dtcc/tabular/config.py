@@ -19,6 +19,7 @@ from dtcc.config import _build, _toml_value, read_toml
 from dtcc.errors import ConfigError
 from dtcc.tabular.objectives import Objective
 from dtcc.tasks.tabular import Problem
+from dtcc.validate import check_int, check_probability
 
 __all__ = ["FitnessSettings", "GrammarSettings", "RunSettings", "SearchSettings",
            "TabularConfig", "TaskSettings", "dump_toml", "from_dict", "load_tabular_config"]
@@ -72,6 +73,9 @@ class GrammarSettings:
     var_var: bool = True
     """Whether the generated grammar may compare two features (Table 7.3 does)."""
 
+    def __post_init__(self) -> None:
+        check_int("grammar.max_wraps", self.max_wraps, 0, 1000)
+
 
 @dataclass(frozen=True)
 class SearchSettings:
@@ -98,13 +102,11 @@ class SearchSettings:
     def __post_init__(self) -> None:
         for name, low in (("n_p", 4), ("generations", 0), ("genotype_length", 1),
                           ("codon_max", 2)):
-            if getattr(self, name) < low:
-                raise ConfigError(f"search.{name}", f"must be >= {low}, got {getattr(self, name)}")
+            check_int(f"search.{name}", getattr(self, name), low)
         if self.n_p % 2:
             raise ConfigError("search.n_p", f"must be even (parents mate in pairs), got {self.n_p}")
         for name in ("p_x", "p_m", "p_c"):
-            if not 0.0 <= getattr(self, name) <= 1.0:
-                raise ConfigError(f"search.{name}", "must be a probability in [0, 1]")
+            check_probability(f"search.{name}", getattr(self, name))
 
 
 @dataclass(frozen=True)
@@ -127,6 +129,10 @@ class RunSettings:
     """Worker processes for fitness evaluation."""
     out: str = "runs/tabular"
     """Run directory (relative to the current directory)."""
+
+    def __post_init__(self) -> None:
+        check_int("run.seed", self.seed, 0)
+        check_int("run.workers", self.workers, 1, 1024)
 
 
 @dataclass(frozen=True)

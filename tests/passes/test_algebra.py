@@ -16,8 +16,8 @@ from dtcc.metrics import complexity
 from dtcc.passes import algebra
 from dtcc.passes.algebra import canonical, fold
 from dtcc.passes.linear import compare_form
-from tests.passes.helpers import near_threshold
-from tests.passes.trees import linear_trees, observations_in
+from tests.passes.helpers import examples, near_threshold
+from tests.passes.trees import hyperplane_points, linear_trees, observations_in
 from tests.strategies import observations, trees
 
 NAN = math.nan
@@ -105,7 +105,7 @@ def test_nan_keeps_else() -> None:
     assert interpret(flipped, (NAN,)).id == 1  # never "not (x >= -1)"
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(trees(n_inputs=3, max_leaves=8), observations_in([(-1e3, 1e3)] * 3))
 def test_random_trees_keep_decision(tree: Tree, obs: tuple[float, ...]) -> None:
     out = algebra(tree)
@@ -115,7 +115,7 @@ def test_random_trees_keep_decision(tree: Tree, obs: tuple[float, ...]) -> None:
         assert interpret(out, obs).output == interpret(tree, obs).output
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(linear_trees(), observations_in([(-1.0, 1.0), (0.0, 2.0), (-1e3, 1e3)]))
 def test_linear_trees_keep_decision(tree: Tree, obs: tuple[float, ...]) -> None:
     out = algebra(tree)
@@ -125,7 +125,7 @@ def test_linear_trees_keep_decision(tree: Tree, obs: tuple[float, ...]) -> None:
         assert interpret(out, obs).output == interpret(tree, obs).output
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(trees(n_inputs=3, max_leaves=8), observations(3))
 def test_nan_observations(tree: Tree, obs: tuple[float, ...]) -> None:
     out = algebra(tree)
@@ -138,3 +138,15 @@ def test_nan_observations(tree: Tree, obs: tuple[float, ...]) -> None:
             used = set(expr_vars(split.test.left)) | set(expr_vars(split.test.right))
             probe = tuple(NAN if i in used else v for i, v in enumerate(obs))
             assert not used or not holds(split.test, probe)
+
+
+@settings(max_examples=examples(150), deadline=None)
+@given(linear_trees(), observations_in([(-1.0, 1.0), (0.0, 2.0), (-1e3, 1e3)]))
+def test_linear_trees_keep_decision_a_few_ulps_from_each_hyperplane(
+    tree: Tree, obs: tuple[float, ...]
+) -> None:
+    # Where the contract is decided: on the hyperplanes and 1 … 1024 ulps off them.
+    out = algebra(tree)
+    for probe in hyperplane_points(tree, obs):
+        if not near_threshold(probe, tree, out):
+            assert interpret(out, probe).output == interpret(tree, probe).output, probe

@@ -11,6 +11,7 @@ import dtcc.passes
 from dtcc.ir.nodes import Action, Compare, Const, Leaf, Split, Tree, Var
 from dtcc.ir.walk import depth, leaves
 from dtcc.passes import algebra, deadcode, merge
+from tests.passes.helpers import examples
 from tests.strategies import trees
 
 PASSES: list[Callable[[Tree], Tree]] = [algebra, deadcode, merge]
@@ -46,7 +47,7 @@ def test_lone_leaf(run: Callable[[Tree], Tree]) -> None:
     assert run(Leaf(0, Action(2))) == Leaf(0, Action(2))
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(trees(n_inputs=3, max_leaves=8))
 def test_ids_renumbered_and_input_untouched(tree: Tree) -> None:
     before = repr(tree)

@@ -16,8 +16,15 @@ from dtcc.ir.parse import parse
 from dtcc.ir.walk import leaves, splits
 from dtcc.metrics import complexity
 from dtcc.passes import deadcode
-from tests.passes.helpers import near_threshold
-from tests.passes.trees import BOX, linear_trees, observations_in, orthogonal_trees, probe_points
+from tests.passes.helpers import examples, near_threshold
+from tests.passes.trees import (
+    BOX,
+    hyperplane_points,
+    linear_trees,
+    observations_in,
+    orthogonal_trees,
+    probe_points,
+)
 from tests.strategies import trees
 
 INF = math.inf
@@ -116,7 +123,7 @@ def _check(tree: Tree, pruned: Tree, obs: tuple[float, ...]) -> None:
     assert interpret(pruned, obs).output == interpret(tree, obs).output, obs
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(orthogonal_trees(), st.randoms(use_true_random=False), observations_in(BOX))
 def test_orthogonal_exact_on_thresholds_and_bounds(
     tree: Tree, rnd: random.Random, obs: tuple[float, ...]
@@ -132,7 +139,7 @@ def test_orthogonal_exact_on_thresholds_and_bounds(
         _check(tree, pruned, probe)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(linear_trees(), observations_in(BOX))
 def test_linear_trees_keep_decision(tree: Tree, obs: tuple[float, ...]) -> None:
     pruned = deadcode(tree, bounds=BOX)
@@ -142,7 +149,7 @@ def test_linear_trees_keep_decision(tree: Tree, obs: tuple[float, ...]) -> None:
         _check(tree, pruned, obs)
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=examples(100), deadline=None)
 @given(trees(n_inputs=3, max_leaves=8), observations_in(BOX))
 def test_random_trees_keep_decision(tree: Tree, obs: tuple[float, ...]) -> None:
     pruned = deadcode(tree)
@@ -173,3 +180,14 @@ def test_input_free_tests_follow_float_semantics() -> None:
     assert deadcode(parse("if 1 / 0 > 1e300 then action(0) else action(1)")) == \
         parse("action(0)")
     assert deadcode(parse("if abs(-2) < 1 then action(0) else action(1)")) == parse("action(1)")
+
+
+@settings(max_examples=examples(60), deadline=None)
+@given(linear_trees(), observations_in(BOX))
+def test_linear_trees_keep_decision_a_few_ulps_from_each_hyperplane(
+    tree: Tree, obs: tuple[float, ...]
+) -> None:
+    pruned = deadcode(tree, bounds=BOX)
+    for probe in hyperplane_points(tree, obs, BOX):
+        if not near_threshold(probe, tree):
+            _check(tree, pruned, probe)

@@ -14,6 +14,7 @@ from dtcc.ir.walk import leaves, splits
 from dtcc.metrics import complexity
 from dtcc.passes import merge
 from dtcc.passes.merge import _same_decision
+from tests.passes.helpers import examples
 from tests.passes.trees import orthogonal_trees, probe_points
 from tests.strategies import observations, trees
 
@@ -55,7 +56,7 @@ def _no_mergeable_split(tree: Tree) -> bool:
     return not any(_same_decision(s.then, s.other) for s in splits(tree))
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(trees(n_inputs=3, max_leaves=10), observations(3))
 def test_merge_keeps_decision_on_any_input(tree: Tree, obs: tuple[float, ...]) -> None:
     merged = merge(tree)
@@ -65,7 +66,7 @@ def test_merge_keeps_decision_on_any_input(tree: Tree, obs: tuple[float, ...]) -
     assert _no_mergeable_split(merged)
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(orthogonal_trees(), st.randoms(use_true_random=False))
 def test_merge_on_orthogonal_trees(tree: Tree, rnd: random.Random) -> None:
     merged = merge(tree)

@@ -10,6 +10,7 @@ from dtcc.ir.walk import leaves
 from dtcc.passes.visits import visits
 from dtcc.rl import episode_seeds, evaluate_greedy
 from dtcc.tasks import get_task
+from tests.passes.helpers import examples
 from tests.strategies import trees
 
 CART = get_task("CartPole-v1")
@@ -51,7 +52,7 @@ def test_decision_unchanged_on_the_visited_region() -> None:
             == evaluate_greedy(UNREACHABLE, None, CART, 3, 5).returns)
 
 
-@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(25), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(trees(n_inputs=4, kind="classes", n_outputs=2, max_leaves=8))
 def test_random_trees_keep_their_visited_decisions(tree: Tree) -> None:
     pruned, coverage = visits(tree, CART, 2, seed=1)

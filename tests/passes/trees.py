@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 
 from hypothesis import strategies as st
 
@@ -20,6 +21,7 @@ from dtcc.ir.nodes import (
     Var,
 )
 from dtcc.ir.walk import number_leaves, splits
+from dtcc.passes.linear import compare_form
 
 OPS = ["<", "<=", ">", ">=", "==", "!="]
 ORDERED = ["<", "<=", ">", ">="]
@@ -92,3 +94,29 @@ def observations_in(box: list[tuple[float, float]]) -> st.SearchStrategy[tuple[f
     parts = [st.floats(min_value=max(lo, -1e3), max_value=min(hi, 1e3), allow_nan=False)
              for lo, hi in box]
     return st.tuples(*parts)
+
+
+def hyperplane_points(tree: Tree, obs: tuple[float, ...],
+                      box: list[tuple[float, float]] | None = None) -> list[tuple[float, ...]]:
+    """Observations on and a few ulps either side of each linear test's hyperplane.
+
+    For a test ``Σ w·x + c op 0`` one input with a non-zero weight is solved for exactly
+    (rationals), rounded, then moved by 1, 2, 4 … 1024 ulps of the solved value; values
+    outside ``box`` are skipped. A float contract of "a few ulps" is decided on these inputs.
+    """
+    points: list[tuple[float, ...]] = []
+    for split in splits(tree):
+        found = compare_form(split.test)
+        if found is None or found[0].is_constant:
+            continue
+        form = found[0]
+        index, weight = form.coeffs[-1]
+        rest = sum((w * Fraction(obs[i]) for i, w in form.coeffs[:-1]), form.const)
+        centre = float(-rest / weight)
+        for k in (0, 1, 2, 4, 8, 16, 64, 256, 1024):
+            for sign in (1, -1):
+                value = centre + sign * k * math.ulp(centre)
+                low, high = box[index] if box and index < len(box) else (-math.inf, math.inf)
+                if low <= value <= high and math.isfinite(value):
+                    points.append(tuple(value if i == index else v for i, v in enumerate(obs)))
+    return points

@@ -10,8 +10,9 @@ configuration fingerprint, and the reader of the checkpoints older dtcc versions
 from __future__ import annotations
 
 import statistics
+from collections.abc import Callable
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -22,12 +23,14 @@ from dtcc.ir import parse
 from dtcc.ir.nodes import Tree
 from dtcc.ir.program import Features
 from dtcc.rl import INVALID_FITNESS, ActionTable, EarlyStopping, Evaluator, TrainResult
-from dtcc.run.rundir import RunDir, Saved, rows_from_lists
+from dtcc.run import Generations, Reporter, RunDir, RunOutcome, Saved, drive, make_executor
+from dtcc.run.rundir import rows_from_lists
 from dtcc.tasks import TaskSpec
-from dtcc.workspace import task_for
+from dtcc.workspace import grammar_for, task_for
 
-__all__ = ["LOG_COLUMNS", "Best", "Evaluation", "FitnessWorker", "Job", "Mapper", "TreeCache",
-           "fingerprint", "log_row", "open_run"]
+__all__ = ["LOG_COLUMNS", "Best", "EpisodicGenerations", "Evaluation", "FitnessWorker", "Job",
+           "Mapper", "TreeCache", "fingerprint", "log_row", "open_run", "read_best",
+           "run_episodic"]
 
 LOG_COLUMNS = ("generation", "best", "mean", "median", "valid_share", "evaluations",
                "env_steps", "seconds")
@@ -193,6 +196,36 @@ def open_run(config: RunConfig, run_dir: RunDir, kind: str, *, resume: bool,
     """Lock and start (None) or resume (the saved state) a gymnasium run's directory."""
     return run_dir.open(kind, dump_toml(config), fingerprint(config), resume=resume,
                         force=force, legacy=_legacy)
+
+
+class EpisodicGenerations(Generations, Protocol):
+    """A gymnasium run kind's generations: they also keep the best individual."""
+
+    best: Best | None
+
+
+def run_episodic(config: RunConfig, run_dir: RunDir, kind: str,
+                 build: Callable[[Mapper, Saved | None], EpisodicGenerations], *,
+                 resume: bool, force: bool, reporter: Reporter | None,
+                 clock: Callable[[], float]) -> RunOutcome[Best]:
+    """What every gymnasium run kind does around its generations: resolve, open, drive.
+
+    ``build`` composes the kind's search from the mapper and the saved state (None for a
+    new run); the rest — grammar, run directory, workers holding a ``FitnessWorker`` —
+    is the same for all of them.
+    """
+    task = task_for(config)
+    mapper = Mapper(grammar_for(config, task), config.grammar.max_wraps)
+    saved = open_run(config, run_dir, kind, resume=resume, force=force)
+    try:
+        steps = build(mapper, saved)
+        rows = list(saved.rows) if saved else []
+        finished = drive(steps, run_dir, rows, config.run.generations + 1,
+                         lambda: make_executor(config.run.workers, FitnessWorker, (config,)),
+                         reporter, clock)
+    finally:
+        run_dir.release()
+    return RunOutcome(run_dir, steps.best, finished, rows)
 
 
 def read_best(state: dict[str, Any], where: str) -> Best | None:

@@ -25,18 +25,17 @@ from dtcc.config import RunConfig
 from dtcc.episodic import (
     Best,
     Evaluation,
-    FitnessWorker,
     Job,
     Mapper,
     log_row,
-    open_run,
     read_best,
+    run_episodic,
     summary,
 )
 from dtcc.errors import ConfigError
 from dtcc.ge import GrammaticalEvolution
-from dtcc.run import Reporter, RunDir, RunOutcome, drive, make_executor, map_jobs
-from dtcc.workspace import grammar_for, task_for
+from dtcc.run import Reporter, RunDir, RunOutcome, Saved, map_jobs
+from dtcc.workspace import task_for
 
 __all__ = ["KIND", "RunOutcome", "evolve"]
 
@@ -101,14 +100,12 @@ def evolve(config: RunConfig, run_dir: RunDir, *, resume: bool = False, force: b
     if config.coevo is not None:
         raise ConfigError("coevo", f"co-evolves continuous action sets, but {task.id}'s "
                           "actions are discrete; remove the [coevo] table")
-    mapper = Mapper(grammar_for(config, task), config.grammar.max_wraps)
-    saved = open_run(config, run_dir, KIND, resume=resume, force=force)
-    ge = (GrammaticalEvolution.from_state(config.ge, saved.part("ge")) if saved
-          else GrammaticalEvolution(config.ge))
-    best = read_best(saved.state, str(run_dir.checkpoint)) if saved else None
-    steps = DiscreteGenerations(config, mapper, ge, best)
-    rows = list(saved.rows) if saved else []
-    finished = drive(steps, run_dir, rows, config.run.generations + 1,
-                     lambda: make_executor(config.run.workers, FitnessWorker, (config,)),
-                     reporter, clock)
-    return RunOutcome(run_dir, steps.best, finished, rows)
+    def build(mapper: Mapper, saved: Saved | None) -> DiscreteGenerations:
+        if saved is None:
+            return DiscreteGenerations(config, mapper, GrammaticalEvolution(config.ge))
+        return DiscreteGenerations(config, mapper,
+                                   GrammaticalEvolution.from_state(config.ge, saved.part("ge")),
+                                   read_best(saved.state, str(run_dir.checkpoint)))
+
+    return run_episodic(config, run_dir, KIND, build, resume=resume, force=force,
+                        reporter=reporter, clock=clock)

@@ -15,7 +15,7 @@ optimisers' states, so resumed runs end identical to uninterrupted ones, with an
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from concurrent.futures import Executor
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -29,19 +29,17 @@ from dtcc.config import RunConfig
 from dtcc.episodic import (
     Best,
     Evaluation,
-    FitnessWorker,
     Job,
     Mapper,
     log_row,
-    open_run,
     read_best,
+    run_episodic,
     summary,
 )
 from dtcc.ge import GrammaticalEvolution
 from dtcc.rl import INVALID_FITNESS, ActionTable
-from dtcc.run import Reporter, RunDir, RunOutcome, Saved, drive, make_executor, map_jobs
-from dtcc.tasks import TaskSpec
-from dtcc.workspace import grammar_for, task_for
+from dtcc.run import Reporter, RunDir, RunOutcome, Saved, map_jobs
+from dtcc.workspace import task_for
 
 __all__ = ["KIND", "coevolve", "with_coevo"]
 
@@ -127,14 +125,15 @@ class CoevoGenerations:
         return summary(row)
 
 
-def _restore(config: RunConfig, params: CoevoParams, mapper: Mapper, task: TaskSpec,
+def _restore(config: RunConfig, params: CoevoParams, mapper: Mapper,
+             bounds: Sequence[tuple[float, float]],
              saved: Saved | None, where: str) -> CoevoGenerations:
     if saved is None:
         return CoevoGenerations(config, params, mapper, GrammaticalEvolution(config.ge),
-                                UMDA(params, task.action_bounds))
+                                UMDA(params, bounds))
     return CoevoGenerations(config, params, mapper,
                             GrammaticalEvolution.from_state(config.ge, saved.part("ge")),
-                            UMDA.from_state(params, task.action_bounds, saved.part("umda")),
+                            UMDA.from_state(params, bounds, saved.part("umda")),
                             read_best(saved.state, where))
 
 
@@ -144,12 +143,10 @@ def coevolve(config: RunConfig, run_dir: RunDir, *, resume: bool = False, force:
     """Run (or resume) a co-evolution of trees and action sets into ``run_dir``."""
     config = with_coevo(config)
     params = config.coevo or CoevoParams()
-    task = task_for(config)
-    mapper = Mapper(grammar_for(config, task), config.grammar.max_wraps)
-    saved = open_run(config, run_dir, KIND, resume=resume, force=force)
-    steps = _restore(config, params, mapper, task, saved, str(run_dir.checkpoint))
-    rows = list(saved.rows) if saved else []
-    finished = drive(steps, run_dir, rows, config.run.generations + 1,
-                     lambda: make_executor(config.run.workers, FitnessWorker, (config,)),
-                     reporter, clock)
-    return RunOutcome(run_dir, steps.best, finished, rows)
+    bounds = task_for(config).action_bounds
+
+    def build(mapper: Mapper, saved: Saved | None) -> CoevoGenerations:
+        return _restore(config, params, mapper, bounds, saved, str(run_dir.checkpoint))
+
+    return run_episodic(config, run_dir, KIND, build, resume=resume, force=force,
+                        reporter=reporter, clock=clock)

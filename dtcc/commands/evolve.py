@@ -99,21 +99,21 @@ def _evolve(
                                                 "generations": generations,
                                                 "population": population})
     console = Console(stderr=True, quiet=quiet)
-    run_dir = RunDir(cfg.run.out)
     task = task_for(cfg)
     grammar_obj = grammar_for(cfg, task)
-    outcome = evolve(cfg, run_dir, resume=resume, force=force,
-                     reporter=ConsoleReporter(console))
-    if not outcome.finished:
-        last = outcome.rows[-1]["generation"] if outcome.rows else "—"
-        Console(stderr=True).print(f"stopped after generation {last} (checkpoint written); "
-                                   f"continue with: dtcc evolve ... --out {run_dir.path} --resume")
-        raise typer.Exit(130)
-    if outcome.best is None:
-        raise ConfigError(str(run_dir.path), "no valid individual was found; the genotype "
-                          "may be too short for the grammar")
-    finished = finish(cfg, run_dir, task, grammar_obj, outcome.best, outcome.rows, command)
-    run_dir.close()
+    with RunDir(cfg.run.out) as run_dir:  # locked until the compiled outputs are written
+        outcome = evolve(cfg, run_dir, resume=resume, force=force,
+                         reporter=ConsoleReporter(console))
+        if not outcome.finished:
+            last = outcome.rows[-1]["generation"] if outcome.rows else "—"
+            Console(stderr=True).print(
+                f"stopped after generation {last} (checkpoint written); continue with: "
+                f"dtcc evolve ... --out {run_dir.path} --resume")
+            raise typer.Exit(130)
+        if outcome.best is None:
+            raise ConfigError(str(run_dir.path), "no valid individual was found; the genotype "
+                              "may be too short for the grammar")
+        finished = finish(cfg, run_dir, task, grammar_obj, outcome.best, outcome.rows, command)
     _summary(Console(quiet=quiet), run_dir, finished)
 
 

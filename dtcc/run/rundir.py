@@ -10,9 +10,10 @@ What every run directory holds, whatever the kind::
 Plus each kind's outputs (``best.policy.json``, figures, compiled code) written through
 :meth:`RunDir.file`. The rules, so that nothing a user has is ever damaged:
 
-* A run holds an OS lock (``flock``) on ``.dtcc-run`` from :meth:`RunDir.open` until it
-  exits; a second run on the same directory fails with one line naming the first. The
-  kernel drops the lock when its process dies, so a stale marker never blocks anything.
+* A run holds an OS lock (``flock``) on ``.dtcc-run`` from :meth:`RunDir.open` until its
+  loop returns (or its ``with`` block ends); a second run on the same directory fails with
+  one line naming the first. The kernel drops the lock when its process dies, so a stale
+  marker never blocks anything.
 * A directory that holds files but is not a dtcc run is refused unless ``force``; a run
   with a checkpoint is refused unless ``resume`` (or ``force``, which starts over).
 * The checkpoint is written before the log it implies, and on resume the log is rewritten
@@ -81,6 +82,7 @@ class RunDir:
         self.stamp = ""
         """Fingerprint of the configuration this run's checkpoints carry."""
         self._lock: int | None = None
+        self._entered = 0
 
     def file(self, name: str) -> Path:
         """The path of one of the run's outputs."""
@@ -134,10 +136,25 @@ class RunDir:
             os.close(self._lock)
             self._lock = None
 
+    def release(self) -> None:
+        """A run kind's loop has returned: drop the lock unless a ``with`` block holds it.
+
+        ``with RunDir(path) as run_dir:`` keeps the directory locked across the search and
+        whatever the caller writes after it (the CLI's tested policy and compiled code).
+        """
+        if not self._entered:
+            self.close()
+
     def __enter__(self) -> RunDir:
+        self._entered += 1
         return self
 
     def __exit__(self, *exc: object) -> None:
+        self._entered -= 1
+        if not self._entered:
+            self.close()
+
+    def __del__(self) -> None:
         self.close()
 
     def _acquire(self, kind: str) -> None:

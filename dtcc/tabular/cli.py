@@ -1,13 +1,12 @@
 """What ``dtcc evolve`` and ``dtcc test --data`` call for tables; the CLI stays a thin layer.
 
 ``is_tabular_config`` lets ``dtcc evolve`` dispatch on ``[task] kind``; ``evolve_command``
-runs with a rich progress bar and prints the outcome as a table; ``test_command`` scores a
-policy on a CSV table and prints a table or one JSON object.
+runs with progress on stderr and prints the outcome as a table (``dtcc test --data`` lives in
+``dtcc.commands.test``).
 """
 
 from __future__ import annotations
 
-import json
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -15,13 +14,11 @@ from typing import Any
 from rich.console import Console
 from rich.table import Table
 
-from dtcc.policy import load
 from dtcc.run.progress import ConsoleReporter
-from dtcc.tabular.build import score_policy
 from dtcc.tabular.finish import TabularOutcome
 from dtcc.tabular.run import evolve_tabular, resolve_config
 
-__all__ = ["evolve_command", "is_tabular_config", "test_command"]
+__all__ = ["evolve_command", "is_tabular_config"]
 
 
 def is_tabular_config(path: str | Path) -> bool:
@@ -63,21 +60,3 @@ def _summary(outcome: TabularOutcome) -> Table:
     table.add_row("complexity M (simplified)", "", f"{outcome.metrics['simplified_M']:.4g}")
     table.caption = f"run directory: {outcome.run_dir}"
     return table
-
-
-def test_command(policy_path: str | Path, data: str | Path, *, as_json: bool = False,
-                 target: str | None = None, console: Console | None = None) -> dict[str, Any]:
-    """Score a tabular policy on a CSV table; print one JSON object or a table."""
-    scores = score_policy(load(policy_path), data, target)
-    console = console or Console()
-    if as_json:
-        print(json.dumps(scores))
-        return scores
-    table = Table(title=f"{Path(policy_path).name} on {Path(data).name}", show_header=False)
-    for key, value in scores.items():
-        table.add_row(key, f"{value:.4g}" if isinstance(value, float) else str(value))
-    console.print(table)
-    return scores
-
-
-test_command.__test__ = False  # type: ignore[attr-defined]  # not a pytest test

@@ -40,19 +40,16 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from dtcc.artifacts import write_text
 from dtcc.errors import DtccError
-from dtcc.grammar import Grammar, load
-from dtcc.run import Reporter, RunDir, Saved, drive, make_executor, map_jobs
+from dtcc.run import Reporter, RunDir, Saved, drive, make_executor
 from dtcc.run.rundir import check_rows
-from dtcc.tabular.config import TabularConfig, dump_toml, from_dict, load_tabular_config
+from dtcc.tabular.config import TabularConfig, dump_toml
 from dtcc.tabular.finish import TabularOutcome, finish
-from dtcc.tabular.grammar import table_grammar
 from dtcc.tabular.nsga2 import non_dominated_sort
 from dtcc.tabular.objectives import INVALID
-from dtcc.tabular.problem import Prepared, TableEvaluator, prepare
+from dtcc.tabular.problem import TableEvaluator, prepare
 from dtcc.tabular.search import ScoredPopulation, TableSearch, generation_rng
-from dtcc.workspace import resolve_grammar
+from dtcc.tabular.setup import PhenotypeScorer, resolve_config, run_grammar
 
 __all__ = ["KIND", "TabularOutcome", "evolve_tabular", "resolve_config"]
 
@@ -61,80 +58,13 @@ Floats = NDArray[np.float64]
 Ints = NDArray[np.int64]
 
 
-def resolve_config(config: TabularConfig | Mapping[str, Any] | str | Path,
-                   seed: int | None = None, workers: int | None = None,
-                   generations: int | None = None) -> TabularConfig:
-    """A config from a file, parsed TOML data or an object, with command-line overrides."""
-    if isinstance(config, str | Path):
-        resolved = load_tabular_config(config)
-    elif isinstance(config, TabularConfig):
-        resolved = config
-    else:
-        resolved = from_dict(dict(config))
-    run = resolved.run
-    run = dataclasses.replace(run, seed=run.seed if seed is None else seed,
-                              workers=run.workers if workers is None else workers)
-    search = resolved.search
-    if generations is not None:
-        search = dataclasses.replace(search, generations=generations)
-    return dataclasses.replace(resolved, run=run, search=search)
-
-
-def _grammar(config: TabularConfig, prepared: Prepared, run_dir: Path) -> Grammar:
-    """Write the run's grammar file and load it bound to the table."""
-    task = prepared.task
-    if config.grammar.path:
-        source = resolve_grammar(config.grammar.path, config.base_dir)
-        text = source.read_text(encoding="utf-8")
-    else:
-        values = prepared.train.data.values
-        text = table_grammar(task.n_classes, config.grammar.ops, config.grammar.var_var,
-                             (float(values.min()), float(values.max())))
-    path = run_dir / "grammar.bnf"
-    if not (path.is_file() and path.read_text(encoding="utf-8") == text):
-        write_text(path, text)
-    grammar = load(path, bindings=task.bindings)
-    rng = np.random.default_rng(0)
-    evaluator = TableEvaluator(config, prepared)
-    for _ in range(32):  # a grammar that cannot describe this task fails now, not mid-run
-        evaluator.tree(grammar.sample(rng))
-    return grammar
-
-
-class _Scorer:
-    """Genotypes → signed scores, mapping once per genotype and scoring once per phenotype."""
-
-    def __init__(self, grammar: Grammar, config: TabularConfig) -> None:
-        self.grammar, self.config = grammar, config
-        self.cache: dict[str | None, tuple[float, ...]] = {}
-        self.phenotypes: dict[bytes, str | None] = {}
-
-    def phenotype(self, genotype: Ints) -> str | None:
-        key = genotype.tobytes()
-        if key not in self.phenotypes:
-            mapped = self.grammar.map(genotype, max_wraps=self.config.grammar.max_wraps)
-            self.phenotypes[key] = None if mapped is None else mapped.phenotype
-            if len(self.phenotypes) > 200_000:
-                self.phenotypes.clear()
-        return self.phenotypes.get(key)
-
-    def __call__(self, genotypes: Ints, executor: Executor) -> tuple[Floats, int]:
-        texts = [self.phenotype(g) for g in genotypes]
-        new = [t for t in dict.fromkeys(texts) if t not in self.cache]
-        for text, result in zip(new, map_jobs(executor, new), strict=True):
-            self.cache[text] = result
-        if len(self.cache) > 200_000:
-            self.cache = {t: self.cache[t] for t in texts}
-        return np.array([self.cache[t] for t in texts], dtype=np.float64), len(new)
-
-
 @dataclass
 class TabularGenerations:
     """The table search and its scorer: one :meth:`step` is one generation."""
 
     config: TabularConfig
     search: TableSearch
-    scorer: _Scorer | None = None
+    scorer: PhenotypeScorer | None = None
     per_generation: int = field(init=False)
 
     def __post_init__(self) -> None:
@@ -218,23 +148,10 @@ def _restore(config: TabularConfig, saved: Saved | None) -> TableSearch:
     return TableSearch(config.search, multi, population)
 
 
-class _ProgressReporter(Reporter):
-    """Adapts the old ``progress(row)`` callback of ``evolve_tabular`` to a Reporter."""
-
-    def __init__(self, progress: Callable[[dict[str, Any]], None]) -> None:
-        self.progress = progress
-
-    def generation(self, row: dict[str, Any], summary: str) -> None:
-        """Hand the row on."""
-        self.progress(row)
-
-
 def evolve_tabular(config: TabularConfig | Mapping[str, Any] | str | Path,
                    out_dir: str | Path | None = None, *, resume: bool = False,
                    force: bool = False, workers: int | None = None, seed: int | None = None,
-                   generations: int | None = None,
-                   progress: Callable[[dict[str, Any]], None] | None = None,
-                   reporter: Reporter | None = None,
+                   generations: int | None = None, reporter: Reporter | None = None,
                    command: str = "", clock: Callable[[], float] = time.monotonic
                    ) -> TabularOutcome:
     """Run (or resume) a tabular search and write its run directory.
@@ -247,8 +164,7 @@ def evolve_tabular(config: TabularConfig | Mapping[str, Any] | str | Path,
         workers: Override ``run.workers``; the result does not depend on it.
         seed: Override ``run.seed``.
         generations: Override ``search.generations``.
-        progress: Called with each generation's log row after its checkpoint.
-        reporter: Progress callbacks (used instead of ``progress`` when given).
+        reporter: Progress callbacks (``dtcc.run.progress.ConsoleReporter`` draws them).
         command: The command line recorded in the policies' provenance.
         clock: Time source for the log's ``seconds`` column.
 
@@ -267,12 +183,10 @@ def evolve_tabular(config: TabularConfig | Mapping[str, Any] | str | Path,
     saved = run_dir.open(KIND, dump_toml(resolved), _fingerprint(resolved), resume=resume,
                          force=force, legacy=_legacy)
     with run_dir:
-        grammar = _grammar(resolved, prepared, run_dir.path)
+        grammar = run_grammar(resolved, prepared, run_dir.path)
         steps = TabularGenerations(resolved, _restore(resolved, saved))
-        steps.scorer = _Scorer(grammar, resolved)
+        steps.scorer = PhenotypeScorer(grammar, resolved)
         rows = list(saved.rows) if saved else []
-        if reporter is None and progress is not None:
-            reporter = _ProgressReporter(progress)
         drive(steps, run_dir, rows, resolved.search.generations + 1,
               lambda: make_executor(resolved.run.workers, TableEvaluator, (resolved, prepared)),
               reporter, clock)

@@ -1,4 +1,4 @@
-"""What ``dtcc evolve`` and ``dtcc test --data`` call for tables; the CLI stays a thin layer.
+"""What ``dtcc evolve`` calls for tables; the CLI stays a thin layer.
 
 ``is_tabular_config`` lets ``dtcc evolve`` dispatch on ``[task] kind``; ``evolve_command``
 runs with progress on stderr and prints the outcome as a table (``dtcc test --data`` lives in

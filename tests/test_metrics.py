@@ -7,7 +7,7 @@ import json
 import pytest
 from hypothesis import given, settings
 
-from dtcc.ir.nodes import Action, BinOp, Call, Compare, Const, Leaf, Neg, Split, Var
+from dtcc.ir.nodes import Action, BinOp, Call, Compare, Const, Leaf, Learned, Neg, Split, Tree, Var
 from dtcc.ir.parse import parse
 from dtcc.metrics import Counts, complexity, counts, depth, inputs_used, leaves, splits, summary
 from tests.strategies import trees
@@ -145,7 +145,11 @@ def test_counts_of_a_split() -> None:
 
 
 def test_deep_tree_does_not_recurse() -> None:
-    tree = parse(_chain(400))
+    # Deeper than dtcc.ir.limits lets text load, so built in memory: M must not recurse.
+    tree: Tree = Leaf(400, Learned())
+    for i in reversed(range(400)):
+        tree = Split(Compare("<", Var(i % 2), Const(i / 10)), Leaf(i, Learned()), tree)
+    assert parse(_chain(150)) is not None
     assert complexity(tree) == pytest.approx(17.8 * 400, abs=1e-6)
     assert depth(tree) == 400
 

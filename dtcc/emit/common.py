@@ -17,7 +17,7 @@ from typing import Any
 import jinja2
 
 from dtcc import __version__
-from dtcc.emit.names import Namer
+from dtcc.emit.names import Namer, one_line
 from dtcc.ir import walk
 from dtcc.ir.features import StageCode, stage_for
 from dtcc.ir.leaves import resolve_leaves
@@ -113,7 +113,7 @@ def _number(value: Any, digits: int = 4) -> str:
         if math.isfinite(value) and 1e4 <= abs(value) < 1e15:
             return f"{value:.0f}"
         return f"{value:.{digits}g}" if math.isfinite(value) else str(value)
-    return str(value)
+    return one_line(str(value))  # user text: one table cell or comment line, always encodable
 
 
 def metric_rows(policy: Policy, program: Program) -> list[tuple[str, str]]:

@@ -15,7 +15,7 @@ import re
 from typing import Any, Final
 
 from dtcc.emit.common import DASH, action_names, environment, metric_rows, stage_code, version
-from dtcc.emit.names import check_identifier, one_line
+from dtcc.emit.names import check_identifier, one_line, visible
 from dtcc.emit.prose import Phrase, describe, number, symbols
 from dtcc.ir.nodes import Action, Compare, Leaf, Output, Slot, Split, Tree, Value
 from dtcc.ir.printers import format_float
@@ -34,12 +34,12 @@ _MERMAID: Final = {'"': "#quot;", "#": "#35;", "<": "#lt;", ">": "#gt;", "&": "#
 
 def md(text: str) -> str:
     """User text (labels, units, names) escaped so Markdown shows it literally, on one line."""
-    return _MD_SPECIAL.sub(r"\\\1", " ".join(text.split()))
+    return _MD_SPECIAL.sub(r"\\\1", visible(" ".join(text.split())))
 
 
 def mermaid_label(text: str) -> str:
     """Text for a quoted Mermaid node label: entity codes for ``" # < > & |``."""
-    return "".join(_MERMAID.get(c, c) for c in " ".join(text.split()))
+    return "".join(_MERMAID.get(c, c) for c in visible(" ".join(text.split())))
 
 
 def _code(text: str) -> str:

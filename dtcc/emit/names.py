@@ -8,7 +8,10 @@ mean something else, so it is refused here with one clear line before anything i
 
 from __future__ import annotations
 
+import re
+import unicodedata
 from collections.abc import Iterable
+from typing import Final
 
 from dtcc.errors import DtccError
 from dtcc.ir.identifiers import C_RESERVED, IDENTIFIER, PYTHON_RESERVED
@@ -21,7 +24,10 @@ __all__ = [
     "c_string",
     "check_identifier",
     "one_line",
+    "visible",
 ]
+
+_QUESTIONS: Final = re.compile(r"\?(?=\?)")
 
 
 def check_identifier(name: str, what: str, reserved: frozenset[str], language: str) -> str:
@@ -56,6 +62,21 @@ class Namer:
         return candidate
 
 
+def visible(text: str) -> str:
+    r"""``text`` with control characters and lone surrogates spelled out (``\x00``, ``\ud800``).
+
+    A NUL would end a C string early, an ESC would reach a reviewer's terminal from a rule
+    sheet, and a lone surrogate (valid in JSON, not in UTF-8) cannot be written at all; the
+    rule sheet and the C strings show them as escapes instead. Other text is kept as it is.
+    """
+    return "".join(_spelled(c) if unicodedata.category(c) in ("Cc", "Cs") else c for c in text)
+
+
+def _spelled(char: str) -> str:
+    code = ord(char)
+    return f"\\x{code:02x}" if code < 0x100 else f"\\u{code:04x}"
+
+
 def one_line(text: str) -> str:
     """Collapse whitespace and control characters so user text fits on one comment line."""
     return " ".join("".join(c if c.isprintable() else " " for c in text).split())
@@ -63,7 +84,8 @@ def one_line(text: str) -> str:
 
 def c_comment(text: str) -> str:
     """Text safe inside a C block comment (no ``*/``, no line breaks, no trigraph ``??``)."""
-    return one_line(text).replace("*/", "* /").replace("/*", "/ *").replace("??", "? ?")
+    # Every "?" followed by another gets a space: "???/" must not leave a "??/" behind.
+    return _QUESTIONS.sub("? ", one_line(text).replace("*/", "* /").replace("/*", "/ *"))
 
 
 def c_string(text: str) -> str:
@@ -73,7 +95,7 @@ def c_string(text: str) -> str:
     following hex digit.
     """
     parts: list[str] = []
-    for byte in text.encode("utf-8"):
+    for byte in visible(text).encode("utf-8"):
         char = chr(byte)
         if char in '"\\':
             parts.append("\\" + char)

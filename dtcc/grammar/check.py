@@ -13,9 +13,11 @@ from collections.abc import Mapping as AbcMapping
 import numpy as np
 
 from dtcc.errors import GrammarError
-from dtcc.grammar.model import GrammarWarning, Grid, Listed, NonTerminal, Rule
+from dtcc.grammar.model import GrammarWarning, Grid, NonTerminal, Rule
 
-__all__ = ["check_rules", "expected_codons", "min_depths", "reachable", "warnings_for"]
+__all__ = [
+    "DENSE_LIMIT", "check_rules", "expected_codons", "min_depths", "reachable", "warnings_for",
+]
 
 
 def check_rules(rules: tuple[Rule, ...], name: str, text: str) -> dict[str, int]:
@@ -135,6 +137,11 @@ def warnings_for(rules: tuple[Rule, ...], name: str) -> tuple[GrammarWarning, ..
     return tuple(found)
 
 
+DENSE_LIMIT = 400
+"""Largest cycle of mutually recursive rules whose expected codon count is solved exactly
+(a dense eigenvalue problem, cubic in its size); beyond it the figure is ``nan``."""
+
+
 def expected_codons(table: AbcMapping[str, Rule], start: str, consume_unit: bool = True) -> float:
     """Expected codons a uniformly random, unbounded genotype uses to derive ``start``.
 
@@ -142,24 +149,100 @@ def expected_codons(table: AbcMapping[str, Rule], start: str, consume_unit: bool
     s (the mean count of <s> over r's alternatives): a multi-type branching process.  The
     expected total E solves ``E = c + M E``; it is finite exactly when the spectral radius
     of M is below 1, otherwise (e.g. the thesis' critical ``leaf | <if>`` trees) it is inf.
+    M is block-triangular over the cycles of mutually recursive rules, so each cycle is
+    solved on its own, callees first: a chain of 20 000 rules costs 20 000 tiny solves,
+    not one 20 000² matrix.  A cycle of more than ``DENSE_LIMIT`` rules gives ``nan``.
     """
     names = reachable(table, start)
     index = {rule: i for i, rule in enumerate(names)}
-    size = len(names)
-    matrix = np.zeros((size, size))
-    cost = np.ones(size)
+    means: list[dict[int, float]] = []
+    cost: list[float] = []
     for rule in names:
         choices = table[rule].choices
-        row = index[rule]
-        if len(choices) == 1 and not consume_unit:
-            cost[row] = 0.0
-        for segment in choices.segments:
-            if isinstance(segment, Listed):
-                for alternative in segment.alternatives:
-                    for ref in alternative.nonterminals:
-                        matrix[row, index[ref.name]] += 1.0 / len(choices)
-    radius = float(max(abs(np.linalg.eigvals(matrix)))) if size else 0.0
+        counts: dict[int, float] = {}
+        for alternative in choices.listed:
+            for ref in alternative.nonterminals:
+                j = index[ref.name]
+                counts[j] = counts.get(j, 0.0) + 1.0
+        means.append({j: c / len(choices) for j, c in counts.items()})
+        cost.append(0.0 if len(choices) == 1 and not consume_unit else 1.0)
+    expected = [math.nan] * len(names)
+    for cycle in _components(means):
+        values = _solve_cycle(cycle, means, cost, expected)
+        for i, value in zip(cycle, values, strict=True):
+            expected[i] = value
+    return expected[index[start]]
+
+
+def _solve_cycle(
+    cycle: list[int], means: list[dict[int, float]], cost: list[float], expected: list[float]
+) -> list[float]:
+    """E on one strongly connected set of rules, every rule it calls outside already known."""
+    local = {rule: k for k, rule in enumerate(cycle)}
+    size = len(cycle)
+    rhs = np.array([cost[i] for i in cycle])
+    inner: list[tuple[int, int, float]] = []
+    for k, i in enumerate(cycle):
+        for j, mean in means[i].items():
+            if j in local:
+                inner.append((k, local[j], mean))
+            else:
+                rhs[k] += mean * expected[j]
+    if not np.all(np.isfinite(rhs)):
+        worst = math.inf if not np.any(np.isnan(rhs)) else math.nan
+        return [worst] * size  # every rule of a cycle reaches every other
+    if not inner:
+        return [float(rhs[0])]
+    if size > DENSE_LIMIT:
+        return [math.nan] * size
+    matrix = np.zeros((size, size))
+    for row, col, mean in inner:
+        matrix[row, col] = mean
+    radius = float(max(abs(np.linalg.eigvals(matrix))))
     if radius >= 1.0 - 1e-9:
-        return math.inf
-    solution = np.linalg.solve(np.eye(size) - matrix, cost)
-    return float(solution[index[start]])
+        return [math.inf] * size
+    return [float(v) for v in np.linalg.solve(np.eye(size) - matrix, rhs)]
+
+
+def _components(edges: list[dict[int, float]]) -> list[list[int]]:
+    """Strongly connected components, callees before callers (Tarjan, without recursion)."""
+    order: list[list[int]] = []
+    number = [-1] * len(edges)
+    low = [0] * len(edges)
+    on_stack = [False] * len(edges)
+    stack: list[int] = []
+    counter = 0
+    for root in range(len(edges)):
+        if number[root] >= 0:
+            continue
+        work = [(root, iter(edges[root]))]
+        number[root] = low[root] = counter
+        counter += 1
+        stack.append(root)
+        on_stack[root] = True
+        while work:
+            node, children = work[-1]
+            child = next(children, None)
+            if child is None:
+                work.pop()
+                if work:
+                    parent = work[-1][0]
+                    low[parent] = min(low[parent], low[node])
+                if low[node] == number[node]:
+                    component = []
+                    while True:
+                        member = stack.pop()
+                        on_stack[member] = False
+                        component.append(member)
+                        if member == node:
+                            break
+                    order.append(component)
+            elif number[child] < 0:
+                number[child] = low[child] = counter
+                counter += 1
+                stack.append(child)
+                on_stack[child] = True
+                work.append((child, iter(edges[child])))
+            elif on_stack[child]:
+                low[node] = min(low[node], number[child])
+    return order

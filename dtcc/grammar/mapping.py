@@ -19,7 +19,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from dtcc.grammar.model import Alternative, Choices, Grid, Listed, Mapping, NonTerminal, Rule
+from dtcc.grammar.model import (
+    Alternative,
+    Choices,
+    Grid,
+    Listed,
+    Mapping,
+    NonTerminal,
+    Rule,
+    Terminal,
+)
 
 __all__ = ["Compiled", "compile_rules"]
 
@@ -49,6 +58,8 @@ class _Lazy(dict[int, Entry]):
 
 def _entry(alternative: Alternative, index: dict[str, int]) -> Entry:
     symbols = alternative.symbols
+    if not alternative.nonterminals:
+        return "".join(s.text for s in symbols if isinstance(s, Terminal)), ()
     lead = 0
     while lead < len(symbols) and not isinstance(symbols[lead], NonTerminal):
         lead += 1
@@ -157,14 +168,27 @@ def compile_rules(rules: tuple[Rule, ...], depths: dict[str, int]) -> Compiled:
 
 
 def _blocks(rule: Rule, depths: dict[str, int]) -> tuple[Block, ...]:
+    """Runs of consecutive choices of equal minimum height.
+
+    Sampling from a rule of 100 000 terminals then looks at one block, not 100 000; a
+    draw maps to the same choice either way.
+    """
     out: list[Block] = []
     offset = 0
     for segment in rule.choices.segments:
         if isinstance(segment, Grid):
-            out.append((offset, segment.count, 1))
+            _extend(out, offset, segment.count, 1)
         else:
             for k, alternative in enumerate(segment.alternatives):
-                height = 1 + max((depths[r.name] for r in alternative.nonterminals), default=0)
-                out.append((offset + k, 1, height))
+                refs = alternative.nonterminals
+                height = 1 + max(depths[r.name] for r in refs) if refs else 1
+                _extend(out, offset + k, 1, height)
         offset += len(segment)
     return tuple(out)
+
+
+def _extend(blocks: list[Block], offset: int, count: int, height: int) -> None:
+    if blocks and blocks[-1][2] == height and blocks[-1][0] + blocks[-1][1] == offset:
+        blocks[-1] = (blocks[-1][0], blocks[-1][1] + count, height)
+    else:
+        blocks.append((offset, count, height))

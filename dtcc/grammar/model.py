@@ -71,11 +71,17 @@ class Alternative:
     symbols: tuple[Symbol, ...]
     line: int = field(default=0, compare=False)
     column: int = field(default=0, compare=False)
+    nonterminals: tuple[NonTerminal, ...] = field(init=False, repr=False, compare=False)
+    """The rule references, in order; what the mapper must expand after this choice (kept,
+    not recomputed: every whole-grammar check walks them)."""
 
-    @property
-    def nonterminals(self) -> tuple[NonTerminal, ...]:
-        """The rule references, in order; what the mapper must expand after this choice."""
-        return tuple(s for s in self.symbols if isinstance(s, NonTerminal))
+    def __post_init__(self) -> None:
+        symbols = self.symbols
+        if len(symbols) == 1 and symbols[0].__class__ is Terminal:
+            refs: tuple[NonTerminal, ...] = ()  # most alternatives of a large rule
+        else:
+            refs = tuple([s for s in symbols if isinstance(s, NonTerminal)])
+        object.__setattr__(self, "nonterminals", refs)
 
     def text(self) -> str:
         """The alternative written back as BNF-ish text (``<name>`` for references)."""

@@ -1,4 +1,4 @@
-"""Text to rules: the Lark parse of ``bnf.lark`` and the Transformer that builds the model.
+"""Text to rules: the tokens of ``bnf.lark`` (see ``lex.py``) built into the frozen model.
 
 Whitespace choice (PonyGE2's, checked against its ``grammar.py``): the whitespace around
 ``|`` and at both ends of an alternative is trimmed; inside an alternative, spaces and tabs
@@ -10,21 +10,18 @@ and a stray quote is an error instead of being silently dropped.
 
 from __future__ import annotations
 
-import functools
 import math
 import re
 from collections.abc import Iterable, Iterator
 from collections.abc import Mapping as AbcMapping
 from decimal import Decimal, InvalidOperation
 from fractions import Fraction
-from importlib import resources
-from typing import Any
 
-from lark import Lark, Token, Transformer, UnexpectedCharacters, UnexpectedInput
+from lark import UnexpectedCharacters, UnexpectedInput
 from lark import UnexpectedToken as LarkUnexpectedToken
-from lark.exceptions import VisitError
 
 from dtcc.errors import GrammarError
+from dtcc.grammar.lex import Lines, Malformed, Tok, alternatives, parser
 from dtcc.grammar.model import (
     Alternative,
     Choices,
@@ -36,8 +33,9 @@ from dtcc.grammar.model import (
     Symbol,
     Terminal,
 )
+from dtcc.validate import check_int
 
-__all__ = ["KNOWN_BINDINGS", "parse_rules"]
+__all__ = ["KNOWN_BINDINGS", "MAX_PRODUCTIONS", "parse_rules"]
 
 # GE_RANGE names dtcc's tasks provide, and PonyGE2's names with the dtcc name each falls
 # back to when the PonyGE2 name itself is not bound.
@@ -64,28 +62,6 @@ _NAME = re.compile(r"<([^<>|\s'\"#]+)>")
 _UNQUOTE = {"n": "\n", "t": "\t", "\\": "\\", "'": "'", '"': '"'}
 
 
-class _KeepBadHead:
-    """Postlexer that only keeps the ``BAD_HEAD`` terminal alive for the parser to reject.
-
-    Lark drops terminals no rule uses; this one is meant to be unexpected everywhere, so
-    the mistake surfaces as a parse error at the right place.
-    """
-
-    always_accept = ("BAD_HEAD",)
-
-    def process(self, stream: Iterator[Token]) -> Iterator[Token]:
-        return stream
-
-
-@functools.cache
-def _parser() -> Lark:
-    text = resources.files("dtcc.grammar").joinpath("bnf.lark").read_text(encoding="utf-8")
-    return Lark(
-        text, parser="lalr", lexer="basic", propagate_positions=True,
-        maybe_placeholders=False, postlex=_KeepBadHead(),
-    )
-
-
 def _line_col(text: str, pos: int) -> tuple[int, int]:
     line = text.count("\n", 0, pos) + 1
     return line, pos - (text.rfind("\n", 0, pos) + 1) + 1
@@ -107,7 +83,7 @@ def _syntax_error(exc: UnexpectedInput, text: str, name: str) -> GrammarError:
         label = _MISSING_HEAD
     else:
         found = exc.match_examples(
-            _parser().parse, _EXAMPLES, token_type_match_fallback=True, use_accepts=True
+            parser().parse, _EXAMPLES, token_type_match_fallback=True, use_accepts=True
         )
         label = found if isinstance(found, str) else "unexpected input"
     exc.pos_in_stream = pos  # type: ignore[assignment]  # Lark's stub says None
@@ -123,181 +99,228 @@ def parse_rules(
 ) -> tuple[Rule, ...]:
     """Parse grammar text into rules in file order, checking what is local to a rule.
 
+    One linear pass: tokens stream from ``lex.tokens`` into the builder, one alternative
+    at a time, so time and memory grow with the file, whatever its shape.  A syntax error
+    anywhere outranks a defect the builder found earlier in the file, as it would if the
+    whole text were parsed first.
+
     Raises:
         GrammarError: on a syntax error, an empty alternative, a duplicate rule, a bad
             ``RANGE`` or an unbound ``GE_RANGE``; the message starts ``name:line:column``.
     """
+    stream = alternatives(text)
+    build = _Build(name, dict(bindings or {}), Lines(text))
     try:
-        tree = _parser().parse(text)
-    except UnexpectedInput as exc:
-        raise _syntax_error(exc, text, name) from None
-    try:
-        rules: tuple[Rule, ...] = _Build(name, dict(bindings or {})).transform(tree)
-    except VisitError as exc:
-        if isinstance(exc.orig_exc, GrammarError):
-            raise exc.orig_exc from None
+        for head, pos, raw in stream:
+            if head is not None:
+                build.head(head)
+            build.alternative(pos, raw)
+        return build.finish()
+    except Malformed:
+        raise _lark_error(text, name) from None
+    except GrammarError:
+        try:
+            for _ in stream:
+                pass
+        except Malformed:
+            raise _lark_error(text, name) from None
         raise
-    return rules
 
 
-_Raw = list[Token]
+def _lark_error(text: str, name: str) -> GrammarError:
+    """Lark's parser on text the scanner refused: the error as the reference words it."""
+    try:
+        parser().parse(text)
+    except UnexpectedInput as exc:
+        return _syntax_error(exc, text, name)
+    return GrammarError(f"{name}:1:1", "unexpected input")  # the two never disagree
 
 
-class _Build(Transformer[Token, Any]):
-    """Bottom-up construction of frozen rules from the parse tree."""
+_Raw = list[Tok]
 
-    def __init__(self, name: str, bindings: dict[str, int]) -> None:
-        super().__init__()
+MAX_PRODUCTIONS = 2**62
+"""Most productions a rule may hold: codons are 64-bit integers, and a count this size
+still fits every index and random draw."""
+_MAX_DIGITS = 300
+"""RANGE literals: enough digits for any constant an author types, few enough that exact
+arithmetic on them stays instant."""
+
+
+class _Build:
+    """Streaming construction of frozen rules: alternatives are built as each one ends."""
+
+    def __init__(self, name: str, bindings: dict[str, int], lines: Lines) -> None:
         self.name = name
         self.bindings = bindings
+        self.lines = lines
+        self.rules: list[Rule] = []
+        self.seen: dict[str, Rule] = {}
+        self.duplicate: GrammarError | None = None
+        self.rule_name = ""
+        self.rule_pos = -1  # offset of the current rule's head; -1 before the first rule
+        self.segments: list[Segment] = []
+        self.listed: list[Alternative] = []
+        self.total = 0
 
-    def _error(self, line: int | None, column: int | None, what: str) -> GrammarError:
-        return GrammarError(f"{self.name}:{line or 1}:{column or 1}", what)
+    def _error(self, pos: int, what: str) -> GrammarError:
+        line, column = self.lines.at(pos)
+        return GrammarError(f"{self.name}:{line}:{column}", what)
 
-    def alternative(self, tokens: _Raw) -> _Raw:
-        return tokens
-
-    def alternatives(self, children: list[_Raw | Token]) -> list[tuple[Token | None, _Raw]]:
-        out: list[tuple[Token | None, _Raw]] = []
-        pipe: Token | None = None
-        for child in children:
-            if isinstance(child, Token):
-                pipe = child
-            else:
-                out.append((pipe, child))
-        return out
-
-    def rule(self, children: list[Any]) -> Rule:
-        head: Token = children[0]
-        match = _NAME.match(str(head))
+    def head(self, token: Tok) -> None:
+        """A rule head ``<name> ::=``: the rule before it is complete."""
+        self._close_rule()
+        match = _NAME.match(token[1])
         assert match is not None  # the lexer only makes RULE_HEAD tokens that match
-        rule_name = match.group(1)
-        segments: list[Segment] = []
-        for pipe, raw in children[1]:
-            where = pipe or head
-            line, column = (where.line, where.column) if pipe else (head.end_line, head.end_column)
-            piece = self._alternative(rule_name, raw, line, column)
-            if isinstance(piece, Alternative) and segments and isinstance(segments[-1], Listed):
-                segments[-1] = Listed((*segments[-1].alternatives, piece))
-            elif isinstance(piece, Alternative):
-                segments.append(Listed((piece,)))
-            else:
-                segments.append(piece)
-        return Rule(rule_name, Choices(tuple(segments)), head.line or 1, head.column or 1)
+        self.rule_name, self.rule_pos = match.group(1), token[2]
 
-    def start(self, children: list[Any]) -> tuple[Rule, ...]:
-        rules = [c for c in children if isinstance(c, Rule)]
-        seen: dict[str, Rule] = {}
-        for rule in rules:
-            if rule.name in seen:
-                raise self._error(
-                    rule.line, rule.column,
-                    f"duplicate rule <{rule.name}> (first defined at line {seen[rule.name].line})",
-                )
-            seen[rule.name] = rule
-        return tuple(rules)
+    def finish(self) -> tuple[Rule, ...]:
+        """All rules in file order, once the last token is in."""
+        self._close_rule()
+        if self.duplicate is not None:
+            raise self.duplicate
+        return tuple(self.rules)
 
-    def _alternative(
-        self, rule: str, raw: _Raw, line: int | None, column: int | None
-    ) -> Alternative | Grid:
+    def alternative(self, pos: int, raw: _Raw) -> None:
+        """The next alternative of the current rule (``pos``: where to report it empty)."""
+        piece = self._alternative(self.rule_name, raw, pos)
+        if isinstance(piece, Alternative):
+            self.listed.append(piece)
+            self.total += 1
+        else:
+            if self.listed:
+                self.segments.append(Listed(tuple(self.listed)))
+                self.listed = []
+            self.segments.append(piece)
+            self.total += piece.count
+        if self.total > MAX_PRODUCTIONS:
+            raise self._error(
+                pos, f"rule <{self.rule_name}> has more than 2^62 productions "
+                "(codons are 64-bit integers, so most could never be chosen)",
+            )
+
+    def _close_rule(self) -> None:
+        if self.rule_pos < 0:
+            return
+        if self.listed:
+            self.segments.append(Listed(tuple(self.listed)))
+            self.listed = []
+        line, column = self.lines.at(self.rule_pos)
+        rule = Rule(self.rule_name, Choices(tuple(self.segments)), line, column)
+        self.segments, self.total = [], 0
+        first = self.seen.setdefault(rule.name, rule)
+        if first is not rule and self.duplicate is None:
+            self.duplicate = self._error(
+                self.rule_pos, f"duplicate rule <{rule.name}> (first defined at line {first.line})"
+            )
+        self.rules.append(rule)
+
+    def _alternative(self, rule: str, raw: _Raw, pos: int) -> Alternative | Grid:
+        middle = raw[1] if len(raw) == 3 and raw[0][0] == raw[2][0] == "WS" else None
+        if middle is not None and middle[0] == "TEXT" and not middle[1].startswith("RANGE("):
+            line, column = self.lines.at(middle[2])  # ` word `: the common case, made fast
+            return Alternative((Terminal(middle[1]),), line, column)
         tokens = _trim(raw)
         if not tokens:
-            raise self._error(
-                line, column, f"empty alternative in <{rule}> (write '' for the empty string)"
-            )
-        first = tokens[0]
-        special = [t for t in tokens if t.type in ("GE_RANGE", "RANGE")]
+            raise self._error(pos, f"empty alternative in <{rule}> (write '' for the empty string)")
+        kind, value, start = tokens[0]
+        special = [t for t in tokens if t[0] in ("GE_RANGE", "RANGE")]
         if special:
             if len(tokens) > 1:
-                kind = "GE_RANGE" if special[0].type == "GE_RANGE" else "RANGE(...)"
+                what = "GE_RANGE" if special[0][0] == "GE_RANGE" else "RANGE(...)"
                 raise self._error(
-                    special[0].line, special[0].column,
-                    f"{kind} must be the whole alternative in <{rule}>",
+                    special[0][2], f"{what} must be the whole alternative in <{rule}>"
                 )
-            if first.type == "RANGE":
-                return self._range(first)
-            return self._ge_range(first)
-        if first.type == "TEXT" and str(first).startswith("RANGE("):
+            return self._range(value, start) if kind == "RANGE" else self._ge_range(value, start)
+        if kind == "TEXT" and value.startswith("RANGE("):
             raise self._error(
-                first.line, first.column,
-                "malformed RANGE: expected RANGE(start, stop, step) closed on the same line",
+                start, "malformed RANGE: expected RANGE(start, stop, step) closed on the same line"
             )
-        symbols = _symbols(tokens)
-        return Alternative(symbols, first.line or 1, first.column or 1)
+        line, column = self.lines.at(start)
+        return Alternative(_symbols(tokens, self.lines), line, column)
 
-    def _range(self, token: Token) -> Grid:
-        inner = str(token)[str(token).index("(") + 1 : -1]
+    def _range(self, token: str, pos: int) -> Grid:
+        inner = token[token.index("(") + 1 : -1]
         texts = [part.strip() for part in inner.split(",")]
         if len(texts) != 3:
             raise self._error(
-                token.line, token.column,
-                f"RANGE needs 3 numbers (start, stop, step), got {len(texts)}: {str(token)!r}",
+                pos, f"RANGE needs 3 numbers (start, stop, step), got {len(texts)}: {token!r}"
             )
-        start, stop, step = (self._number(token, part) for part in texts)
+        start, stop, step = (self._number(pos, part) for part in texts)
         if step <= 0:
-            raise self._error(
-                token.line, token.column, f"RANGE step must be > 0, got {texts[2]}"
-            )
+            raise self._error(pos, f"RANGE step must be > 0, got {texts[2]}")
         if stop <= start:
             raise self._error(
-                token.line, token.column,
-                f"RANGE stop must be greater than start, got start {texts[0]}, stop {texts[1]}",
+                pos, f"RANGE stop must be greater than start, got start {texts[0]}, stop {texts[1]}"
             )
-        count = math.ceil(Fraction(stop - start) / Fraction(step))
-        return Grid(start, step, count, token.line or 1, token.column or 1)
+        count = math.ceil((Fraction(stop) - Fraction(start)) / Fraction(step))
+        if count > MAX_PRODUCTIONS:
+            raise self._error(
+                pos, f"{token} has about 10^{len(str(count)) - 1} points, more than a rule may "
+                "hold (2^62: codons are 64-bit integers); use a coarser step",
+            )
+        line, column = self.lines.at(pos)
+        return Grid(start, step, count, line, column)
 
-    def _number(self, token: Token, text: str) -> Decimal:
+    def _number(self, pos: int, text: str) -> Decimal:
         try:
             value = Decimal(text)
         except InvalidOperation:
             value = Decimal("nan")
         if not value.is_finite() or "_" in text:
+            raise self._error(pos, f"RANGE argument {text!r} is not a decimal number")
+        if len(value.as_tuple().digits) > _MAX_DIGITS or abs(value.adjusted()) > _MAX_DIGITS:
             raise self._error(
-                token.line, token.column, f"RANGE argument {text!r} is not a decimal number"
+                pos, f"RANGE argument {text[:20]!r}... has more than {_MAX_DIGITS} digits or "
+                f"an exponent beyond ±{_MAX_DIGITS}",
             )
         return value
 
-    def _ge_range(self, token: Token) -> Grid:
-        key = str(token).split(":", 1)[1]
+    def _ge_range(self, token: str, pos: int) -> Grid:
+        key = token.split(":", 1)[1]
         if key.isdigit():
-            count = int(key)
+            where = f"{self._error(pos, '').where}: GE_RANGE:{key[:20]}"
+            count = check_int(where, _int(key), high=MAX_PRODUCTIONS, error=GrammarError)
         else:
-            count = self._binding(token, key)
+            count = self._binding(pos, key)
         if count < 1:
-            raise self._error(
-                token.line, token.column, f"GE_RANGE:{key} is empty (needs at least 1 value)"
-            )
-        return Grid(Decimal(0), Decimal(1), count, token.line or 1, token.column or 1)
+            raise self._error(pos, f"GE_RANGE:{key} is empty (needs at least 1 value)")
+        line, column = self.lines.at(pos)
+        return Grid(Decimal(0), Decimal(1), count, line, column)
 
-    def _binding(self, token: Token, key: str) -> int:
+    def _binding(self, pos: int, key: str) -> int:
         if not key:
-            raise self._error(token.line, token.column, "GE_RANGE: needs a number or a name")
+            raise self._error(pos, "GE_RANGE: needs a number or a name")
         for candidate in (key, *KNOWN_BINDINGS.get(key, ())):
             if candidate in self.bindings:
-                value = self.bindings[candidate]
-                if isinstance(value, bool) or not isinstance(value, int):
-                    raise self._error(
-                        token.line, token.column,
-                        f"GE_RANGE:{key}: binding {candidate} must be an integer, got {value!r}",
-                    )
-                return value
+                where = f"{self._error(pos, '').where}: GE_RANGE:{key}: binding {candidate}"
+                return check_int(
+                    where, self.bindings[candidate], high=MAX_PRODUCTIONS, error=GrammarError
+                )
         if key in KNOWN_BINDINGS:
             raise self._error(
-                token.line, token.column,
-                f"GE_RANGE:{key} needs a value: bind {key} (e.g. --define {key}=4)",
+                pos, f"GE_RANGE:{key} needs a value: bind {key} (e.g. --define {key}=4)"
             )
         known = ", ".join(KNOWN_BINDINGS)
         raise self._error(
-            token.line, token.column,
-            f"unknown GE_RANGE name {key!r} (known: {known}; or bind it with --define)",
+            pos, f"unknown GE_RANGE name {key!r} (known: {known}; or bind it with --define)"
         )
+
+
+def _int(digits: str) -> int:
+    """A decimal integer however long (``int`` refuses more than 4 300 digits).
+
+    A long one only has to compare as too large and say its size, so it stands in as the
+    power of ten with as many digits.
+    """
+    digits = digits.lstrip("0") or "0"
+    return int(digits) if len(digits) <= 100 else 10 ** (len(digits) - 1)
 
 
 def _trim(raw: _Raw) -> _Raw:
     start, stop = 0, len(raw)
-    while start < stop and raw[start].type == "WS":
+    while start < stop and raw[start][0] == "WS":
         start += 1
-    while stop > start and raw[stop - 1].type == "WS":
+    while stop > start and raw[stop - 1][0] == "WS":
         stop -= 1
     return raw[start:stop]
 
@@ -306,31 +329,31 @@ def _unquote(body: str) -> str:
     return re.sub(r"\\(.)", lambda m: _UNQUOTE.get(m.group(1), m.group(0)), body)
 
 
-def _pieces(tokens: Iterable[Token]) -> Iterator[Symbol]:
+def _pieces(tokens: Iterable[Tok], lines: Lines) -> Iterator[Symbol]:
     """Each token as a symbol; runs of whitespace (split by comments) are merged first."""
     pending = ""
-    for token in tokens:
-        if token.type == "WS":
-            pending += str(token)
+    for kind, value, pos in tokens:
+        if kind == "WS":
+            pending += value
             continue
         if pending:
             breaks = pending.count("\n")
             yield Terminal("\n" * breaks if breaks else pending.replace("\r", ""))
             pending = ""
-        value = str(token)
-        if token.type == "NONTERMINAL":
-            yield NonTerminal(value[1:-1], token.line or 1, token.column or 1)
-        elif token.type == "QUOTED":
+        if kind == "NONTERMINAL":
+            line, column = lines.at(pos)
+            yield NonTerminal(value[1:-1], line, column)
+        elif kind == "QUOTED":
             yield Terminal(_unquote(value[1:-1]))
-        elif token.type == "ESCAPE":
+        elif kind == "ESCAPE":
             yield Terminal(_UNQUOTE[value[1]])
         else:
             yield Terminal(value)
 
 
-def _symbols(tokens: Iterable[Token]) -> tuple[Symbol, ...]:
+def _symbols(tokens: Iterable[Tok], lines: Lines) -> tuple[Symbol, ...]:
     out: list[Symbol] = []
-    for piece in _pieces(tokens):
+    for piece in _pieces(tokens, lines):
         if isinstance(piece, Terminal):
             if not piece.text:
                 continue

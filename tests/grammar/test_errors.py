@@ -63,7 +63,7 @@ def test_binding_must_give_a_non_empty_range(value: int) -> None:
 
 @pytest.mark.parametrize("value", [2.5, "4", True])
 def test_binding_must_be_an_integer(value: object) -> None:
-    with pytest.raises(GrammarError, match="binding n_inputs must be an integer"):
+    with pytest.raises(GrammarError, match="binding n_inputs: must be an integer"):
         loads("<a> ::= GE_RANGE:n_inputs\n", bindings={"n_inputs": value})  # type: ignore[dict-item]
 
 

@@ -48,7 +48,10 @@ def read_results(name: str, write: bool) -> dict[str, Any]:
 
 
 def provenance() -> dict[str, Any]:
-    """The git commit the benchmark ran at, whether dtcc/ had edits, and the interpreter."""
+    """The git commit the benchmark ran at, whether dtcc/ had edits, interpreter and load.
+
+    The load average says how shared the 2 cores were while the timings were taken.
+    """
     def git(*args: str) -> str:
         done = subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True)
         return done.stdout.strip() if done.returncode == 0 else ""
@@ -56,7 +59,7 @@ def provenance() -> dict[str, Any]:
     return {"git_commit": git("rev-parse", "HEAD") or None,
             "dtcc_uncommitted_changes": bool(git("status", "--porcelain", "--", "dtcc")),
             "python": platform.python_version(), "machine": platform.machine(),
-            "cpus": os.cpu_count()}
+            "cpus": os.cpu_count(), "load_average_at_end": list(os.getloadavg())}
 
 
 def command() -> str:

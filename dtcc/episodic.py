@@ -20,6 +20,7 @@ from dtcc.config import RunConfig, dump_toml
 from dtcc.errors import DtccError
 from dtcc.grammar import Grammar
 from dtcc.ir import parse
+from dtcc.ir.limits import DepthError
 from dtcc.ir.nodes import Tree
 from dtcc.ir.program import Features
 from dtcc.rl import INVALID_FITNESS, ActionTable, EarlyStopping, Evaluator, TrainResult
@@ -78,6 +79,8 @@ class FitnessWorker:
         if job.phenotype is None:
             return Evaluation(INVALID_FITNESS)
         tree = self._trees(job.phenotype)
+        if tree is None:  # deeper than dtcc.ir.limits: not a tree any target can hold
+            return Evaluation(INVALID_FITNESS)
         result: TrainResult = self._evaluator.train(tree, job.seed, job.table)
         return Evaluation(result.fitness, result.q, result.visits, result.steps)
 
@@ -119,6 +122,11 @@ class Best:
                     tuple(tuple(float(v) for v in r) for r in data.get("actions", [])))
 
 
+def better(result: Evaluation, best: Best | None) -> bool:
+    """Whether an evaluation beats the best so far (an invalid one never does)."""
+    return result.fitness > INVALID_FITNESS and (best is None or result.fitness > best.fitness)
+
+
 class Mapper:
     """Genotype → phenotype text in the parent; parsing happens in the workers."""
 
@@ -140,20 +148,22 @@ class TreeCache:
 
     def __init__(self, task: TaskSpec, grammar_name: str) -> None:
         self.task, self.grammar_name = task, grammar_name
-        self._cache: dict[str, Tree] = {}
+        self._cache: dict[str, Tree | None] = {}
 
-    def __call__(self, text: str) -> Tree:
-        """The tree of a phenotype (an error naming the grammar if the DSL rejects it)."""
-        tree = self._cache.get(text)
-        if tree is None:
-            try:
-                tree = parse(text, self.task.signature)
-            except DtccError as exc:
-                raise DtccError(f"grammar {self.grammar_name}",
-                                f"produced a phenotype the policy DSL rejects: {exc}") from exc
-            if len(self._cache) > 50_000:
-                self._cache.clear()
-            self._cache[text] = tree
+    def __call__(self, text: str) -> Tree | None:
+        """The tree of a phenotype; None if it is too deep; an error if the DSL rejects it."""
+        if text in self._cache:
+            return self._cache[text]
+        try:
+            tree: Tree | None = parse(text, self.task.signature)
+        except DepthError:
+            tree = None
+        except DtccError as exc:
+            raise DtccError(f"grammar {self.grammar_name}",
+                            f"produced a phenotype the policy DSL rejects: {exc}") from exc
+        if len(self._cache) > 50_000:
+            self._cache.clear()
+        self._cache[text] = tree
         return tree
 
 

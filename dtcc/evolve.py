@@ -27,6 +27,7 @@ from dtcc.episodic import (
     Evaluation,
     Job,
     Mapper,
+    better,
     log_row,
     read_best,
     run_episodic,
@@ -71,7 +72,7 @@ class DiscreteGenerations:
         results: list[Evaluation] = map_jobs(executor, jobs, on_result=on_result)
         self.ge.tell([r.fitness for r in results])
         for result, m, genotype in zip(results, mapped, genotypes, strict=True):
-            if m is not None and (self.best is None or result.fitness > self.best.fitness):
+            if m is not None and better(result, self.best):
                 self.best = Best(result.fitness, [int(c) for c in genotype], m, index,
                                  result.q, result.visits)
         return log_row(self.ge.fitness.tolist(), results)

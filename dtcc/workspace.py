@@ -14,6 +14,7 @@ from dtcc.config import RunConfig
 from dtcc.errors import DtccError
 from dtcc.grammar import Grammar, load
 from dtcc.ir import parse
+from dtcc.ir.limits import DepthError
 from dtcc.resources import grammar_path
 from dtcc.tasks import TaskSpec, get_task
 
@@ -62,5 +63,7 @@ def check_fit(grammar: Grammar, path: Path, task: TaskSpec, samples: int = 64) -
         phenotype = grammar.sample(rng)
         try:
             parse(phenotype, task.signature)
+        except DepthError:  # fits, but too deep: the search scores such trees invalid
+            continue
         except DtccError as exc:
             raise DtccError(f"grammar {path}", f"does not fit {task.id}: {exc}") from exc

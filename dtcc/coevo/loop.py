@@ -31,6 +31,7 @@ from dtcc.episodic import (
     Evaluation,
     Job,
     Mapper,
+    better,
     log_row,
     read_best,
     run_episodic,
@@ -69,7 +70,7 @@ def _update_best(best: Best | None, pairs: list[Pair], results: list[Evaluation]
     """The best pair so far: a pair must beat the incumbent strictly (earlier pairs win ties)."""
     for (t, s), result in zip(pairs, results, strict=True):
         m = mapped[t]
-        if m is not None and (best is None or result.fitness > best.fitness):
+        if m is not None and better(result, best):
             best = Best(result.fitness, [int(c) for c in genotypes[t]], m, generation,
                         result.q, result.visits, sets[s])
     return best

@@ -16,6 +16,7 @@ from numpy.typing import NDArray
 
 from dtcc.errors import DtccError
 from dtcc.ir import parse
+from dtcc.ir.limits import DepthError
 from dtcc.ir.nodes import Tree
 from dtcc.ir.program import InputSpec
 from dtcc.metrics import complexity
@@ -182,6 +183,8 @@ class TableEvaluator:
         """Parse and type-check a phenotype against the task."""
         try:
             return parse(phenotype, self.prepared.task.signature)
+        except DepthError:
+            raise
         except DtccError as exc:
             raise DtccError("grammar", f"produced a phenotype the policy DSL rejects: {exc}"
                             ) from exc
@@ -190,7 +193,10 @@ class TableEvaluator:
         """Aggregated signed scores, or ``INVALID`` for every objective without a tree."""
         if phenotype is None:
             return tuple(INVALID for _ in self.objectives)
-        tree = self.tree(phenotype)
+        try:
+            tree = self.tree(phenotype)
+        except DepthError:  # deeper than dtcc.ir.limits: invalid, as an unmappable genotype
+            return tuple(INVALID for _ in self.objectives)
         part = self.prepared.train
         pred = predict(tree, leaf_ids(tree, part.x))
         scores = fold_scores(self.objectives, part.data, self.prepared.folds, pred,

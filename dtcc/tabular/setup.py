@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 
 from dtcc.artifacts import write_text
 from dtcc.grammar import Grammar, load
+from dtcc.ir.limits import DepthError
 from dtcc.run import map_jobs
 from dtcc.tabular.config import TabularConfig, from_dict, load_tabular_config
 from dtcc.tabular.grammar import table_grammar
@@ -66,7 +67,10 @@ def run_grammar(config: TabularConfig, prepared: Prepared, run_dir: Path) -> Gra
     rng = np.random.default_rng(0)
     evaluator = TableEvaluator(config, prepared)
     for _ in range(32):  # a grammar that cannot describe this task fails now, not mid-run
-        evaluator.tree(grammar.sample(rng))
+        try:
+            evaluator.tree(grammar.sample(rng))
+        except DepthError:  # describes it, but too deeply: such trees score invalid
+            continue
     return grammar
 
 

@@ -19,6 +19,7 @@ from typing import Any
 from dtcc import policy_schema as schema
 from dtcc.artifacts import write_json
 from dtcc.errors import DtccError, PolicyError
+from dtcc.ir.features import stage_for
 from dtcc.ir.jsonio import from_json, to_json
 from dtcc.ir.nodes import Action, Leaf, Slot
 from dtcc.ir.program import Features, InputSpec, Outputs, Program
@@ -176,6 +177,8 @@ def _read_program(source: str, doc: dict[str, Any]) -> Program:
                       task_id=task.get("id", ""), task_kind=task.get("kind", "gymnasium"))
     try:
         typecheck(tree, program.signature)
+        # Registered stages only, checked on these inputs (min-max needs finite bounds).
+        stage_for(program.features.kind, program.inputs)
     except DtccError as exc:
         raise _fail(source, exc.where, exc.what) from exc
     _check_known_task(source, program)

@@ -245,7 +245,7 @@ _OUTPUTS = Object({"kind": Text(choices=("discrete", "continuous", "classes", "r
                    "names": ListOf(Text()), "table": ListOf(ListOf(Number())),
                    "units": ListOf(Text())}, required=("kind",))
 _TASK = Object({"kind": Text(), "id": Text(), "inputs": ListOf(_INPUT, nonempty=True),
-                "features": Text(choices=("identity", "minmax")), "outputs": _OUTPUTS},
+                "features": Text(identifier=True), "outputs": _OUTPUTS},
                required=("inputs", "outputs"))
 _LEAF = Object({"action": Integer(null=True), "q": ListOf(Number()),
                 "visits": ListOf(Integer()), "coverage": Number(0.0, 1.0, null=True)})

@@ -15,7 +15,6 @@ from dtcc.errors import IRError
 from dtcc.ir.nodes import Tree
 
 __all__ = [
-    "FEATURE_KINDS",
     "OUTPUT_KINDS",
     "Features",
     "InputSpec",
@@ -27,7 +26,6 @@ __all__ = [
 
 OutputKind: TypeAlias = Literal["discrete", "continuous", "classes", "regression"]
 OUTPUT_KINDS: Final = ("discrete", "continuous", "classes", "regression")
-FEATURE_KINDS: Final = ("identity", "minmax")
 
 
 @dataclass(frozen=True, slots=True)

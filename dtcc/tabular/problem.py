@@ -16,6 +16,7 @@ from numpy.typing import NDArray
 
 from dtcc.errors import DtccError
 from dtcc.ir import parse
+from dtcc.ir.features import stage_for
 from dtcc.ir.limits import DepthError
 from dtcc.ir.nodes import Tree
 from dtcc.ir.program import InputSpec
@@ -25,7 +26,7 @@ from dtcc.tabular.config import TabularConfig
 from dtcc.tabular.data import Table, class_order, read_csv
 from dtcc.tabular.folds import assign_folds
 from dtcc.tabular.objectives import INVALID, Data, aggregate, fold_scores
-from dtcc.tabular.vector import leaf_ids, minmax, predict
+from dtcc.tabular.vector import leaf_ids, predict
 from dtcc.tasks.tabular import TabularTask, input_names
 
 __all__ = ["FOLD_SPAWN_KEY", "TableEvaluator", "Part", "Prepared", "encode", "numeric_predictions",
@@ -160,7 +161,7 @@ def prepare(config: TabularConfig) -> Prepared:
                    for n, label, lo, hi in zip(names, table.features, lows, highs, strict=True))
     dataset = config.task.id or Path(table.source).stem
     task = TabularTask(f"{dataset}:{table.target}", inputs, config.task.problem, classes)
-    scaled = minmax(table.x, lows, highs)
+    scaled = stage_for("minmax", inputs).vector(inputs, table.x)
     train_folds = fold_of_row[train_rows]
     folds = tuple(np.flatnonzero(train_folds == f).astype(np.int64)
                   for f in range(config.task.folds) if f != config.task.test_fold)

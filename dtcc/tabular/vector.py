@@ -13,12 +13,13 @@ text is never executed: the walk reads the typed IR.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import NDArray
 
 from dtcc.errors import IRError
+from dtcc.ir.features import stage_for
 from dtcc.ir.nodes import (
     Action,
     BinOp,
@@ -37,20 +38,11 @@ from dtcc.ir.program import Program
 from dtcc.ir.semantics import ARITHMETIC, COMPARISONS
 from dtcc.ir.walk import leaves
 
-__all__ = ["compare", "evaluate", "leaf_ids", "minmax", "predict", "program_leaf_ids"]
+__all__ = ["compare", "evaluate", "leaf_ids", "predict", "program_leaf_ids"]
 
 Floats = NDArray[np.float64]
 Ints = NDArray[np.int64]
 Column = Callable[[int], Floats]
-
-
-def minmax(x: Floats, lows: Sequence[float], highs: Sequence[float]) -> Floats:
-    """The ``minmax`` feature stage on a matrix: ``(x - low) / (high - low)`` per column."""
-    low = np.asarray(lows, dtype=np.float64)
-    span = np.asarray(highs, dtype=np.float64) - low
-    with np.errstate(all="ignore"):
-        scaled: Floats = (x - low) / span
-    return scaled
 
 
 def evaluate(expr: Expr, column: Column, n: int) -> Floats:
@@ -132,16 +124,9 @@ def _columns(x: Floats, rows: Ints, width: int) -> Column:
 
 
 def program_leaf_ids(program: Program, raw: Floats) -> Ints:
-    """Leaf ids for raw feature rows, through the program's feature stage."""
-    match program.features.kind:
-        case "identity":
-            return leaf_ids(program.tree, raw)
-        case "minmax":
-            specs = program.inputs
-            scaled = minmax(raw, [s.low for s in specs], [s.high for s in specs])
-            return leaf_ids(program.tree, scaled)
-        case other:
-            raise IRError(f"no vectorised feature stage {other!r}")
+    """Leaf ids for raw feature rows, through the program's registered feature stage."""
+    stage = stage_for(program.features.kind, program.inputs)
+    return leaf_ids(program.tree, stage.vector(program.inputs, raw))
 
 
 def predict(tree: Tree, ids: Ints) -> Floats:

@@ -12,6 +12,7 @@
 from dtcc.run.executor import SerialExecutor, make_executor, map_jobs
 from dtcc.run.loop import Generations, Reporter, RunOutcome, StopFlag, drive
 from dtcc.run.rundir import CHECKPOINT_FORMAT, LogRows, RunDir, Saved
+from dtcc.run.search import Search
 
 __all__ = ["CHECKPOINT_FORMAT", "Generations", "LogRows", "Reporter", "RunDir", "RunOutcome",
-           "Saved", "SerialExecutor", "StopFlag", "drive", "make_executor", "map_jobs"]
+           "Saved", "Search", "SerialExecutor", "StopFlag", "drive", "make_executor", "map_jobs"]

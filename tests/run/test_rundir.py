@@ -183,3 +183,15 @@ def test_open_refuses_an_existing_run_without_resume(tmp_path: Path) -> None:
         RunDir(tmp_path).open("tabular", "a = 1\n", "f", resume=True)
     saved = RunDir(tmp_path).open("discrete", "a = 1\n", "f", resume=True)
     assert saved is not None and saved.state == {"x": 1} and saved.rows[0]["seconds"] == 0.5
+
+
+def test_every_optimiser_fits_the_search_seam() -> None:
+    from dtcc.coevo import UMDA, CoevoParams
+    from dtcc.ge import GEParams, GrammaticalEvolution
+    from dtcc.run.search import Search
+    from dtcc.tabular.config import SearchSettings
+    from dtcc.tabular.search import TableSearch
+
+    for search in (GrammaticalEvolution(GEParams()), UMDA(CoevoParams(), ((-1.0, 1.0),)),
+                   TableSearch(SearchSettings(), multi=False)):
+        assert isinstance(search, Search)

@@ -11,7 +11,7 @@ from importlib import resources
 from importlib.resources.abc import Traversable
 from pathlib import Path
 
-__all__ = ["grammar_path", "grammars_dir", "templates_dir"]
+__all__ = ["grammar_path", "grammars_dir", "shipped_grammars", "templates_dir"]
 
 _CHECKOUT = Path(__file__).resolve().parent.parent
 
@@ -40,3 +40,24 @@ def grammar_path(name: str) -> Path:
     """Path of a shipped grammar by file name (``cartpole_orthogonal.bnf``) or stem."""
     file_name = name if name.endswith(".bnf") else f"{name}.bnf"
     return Path(str(grammars_dir() / file_name))
+
+
+def shipped_grammars() -> list[tuple[str, str]]:
+    """Each shipped grammar's name (file stem) and one line saying what it is, by name.
+
+    The line is the first line of the file's leading ``#`` comment, so the description
+    lives next to the rules it describes and cannot drift into a separate index.
+    """
+    found = []
+    for entry in grammars_dir().iterdir():
+        if entry.name.endswith(".bnf") and entry.is_file():
+            found.append((entry.name.removesuffix(".bnf"), _summary(entry.read_text("utf-8"))))
+    return sorted(found)
+
+
+def _summary(text: str) -> str:
+    for line in text.removeprefix("\ufeff").splitlines():
+        stripped = line.strip()
+        if stripped:
+            return stripped.lstrip("#").strip() if stripped.startswith("#") else "(no comment)"
+    return "(empty file)"

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import heapq
 import math
+from collections.abc import Callable
 from collections.abc import Mapping as AbcMapping
 
 import numpy as np
@@ -16,7 +17,8 @@ from dtcc.errors import GrammarError
 from dtcc.grammar.model import GrammarWarning, Grid, NonTerminal, Rule
 
 __all__ = [
-    "DENSE_LIMIT", "check_rules", "expected_codons", "min_depths", "reachable", "warnings_for",
+    "DENSE_LIMIT", "check_rules", "expected_codons", "min_codons", "min_depths", "reachable",
+    "warnings_for",
 ]
 
 
@@ -67,41 +69,65 @@ def min_depths(table: AbcMapping[str, Rule]) -> dict[str, float]:
     """Minimum derivation-tree depth of every rule (``inf`` if it can never terminate).
 
     A terminal-only alternative has depth 1; an alternative is one deeper than its deepest
-    reference.  Knuth's generalisation of Dijkstra settles rules shallowest first: an
+    reference.
+    """
+    return _settle(table, lambda rule, values: 1 + max(values, default=0))
+
+
+def min_codons(table: AbcMapping[str, Rule], consume_unit: bool = True) -> dict[str, float]:
+    """Fewest codons a complete derivation of each rule reads (``inf`` if none ends).
+
+    An alternative costs the codon that chose it (none for a unit rule when
+    ``consume_unit`` is false) plus the fewest codons of each reference, in full.
+    """
+    def price(rule: str, values: list[int]) -> int:
+        free = not consume_unit and len(table[rule].choices) == 1
+        return (0 if free else 1) + sum(values)
+
+    return _settle(table, price)
+
+
+def _settle(
+    table: AbcMapping[str, Rule], price: Callable[[str, list[int]], int]
+) -> dict[str, float]:
+    """The least ``price`` over each rule's derivations, shortest first.
+
+    Knuth's generalisation of Dijkstra (``price`` never below its arguments): an
     alternative is priced once all its references are settled, so the cost stays
     O(symbols · log) however long the rule chains are.
     """
-    depth: dict[str, float] = {rule: math.inf for rule in table}
+    best: dict[str, float] = {rule: math.inf for rule in table}
     waiting: list[int] = []  # unsettled references left, per alternative
     owner: list[str] = []
     children: list[tuple[str, ...]] = []
     users: dict[str, list[int]] = {rule: [] for rule in table}
     heap: list[tuple[int, str]] = []
     for rule in table.values():
-        if any(isinstance(s, Grid) for s in rule.choices.segments):
-            heap.append((1, rule.name))
+        terminal_only = any(isinstance(s, Grid) for s in rule.choices.segments)
         for alternative in rule.choices.listed:
-            refs = tuple(ref.name for ref in alternative.nonterminals)
-            if not refs:
-                heap.append((1, rule.name))
+            if not alternative.nonterminals:
+                terminal_only = True
                 continue
+            refs = tuple(ref.name for ref in alternative.nonterminals)
             for ref in refs:
                 users[ref].append(len(owner))
             waiting.append(len(refs))
             owner.append(rule.name)
             children.append(refs)
+        if terminal_only:
+            heap.append((price(rule.name, []), rule.name))
     heapq.heapify(heap)
     while heap:
-        height, rule_name = heapq.heappop(heap)
-        if not math.isinf(depth[rule_name]):
+        value, rule_name = heapq.heappop(heap)
+        if not math.isinf(best[rule_name]):
             continue
-        depth[rule_name] = height
+        best[rule_name] = value
         for alt in users[rule_name]:
             waiting[alt] -= 1
             if waiting[alt] == 0:
-                price = 1 + max(int(depth[ref]) for ref in children[alt])
-                heapq.heappush(heap, (price, owner[alt]))
-    return depth
+                total = price(owner[alt], [int(best[ref]) for ref in children[alt]])
+                heapq.heappush(heap, (total, owner[alt]))
+    return best
 
 
 def reachable(table: AbcMapping[str, Rule], start: str) -> list[str]:
@@ -127,12 +153,13 @@ def warnings_for(rules: tuple[Rule, ...], name: str) -> tuple[GrammarWarning, ..
         where = f"{name}:{rule.line}:{rule.column}"
         if rule.name not in used:
             found.append(GrammarWarning(
-                where, f"rule <{rule.name}> is never used (unreachable from <{rules[0].name}>)"
+                where, f"rule <{rule.name}> is never used (unreachable from <{rules[0].name}>)",
+                "unused",
             ))
         if len(rule.choices) == 1:
             found.append(GrammarWarning(
                 where, f"unit production: <{rule.name}> has one alternative, "
-                "so expanding it consumes a codon for nothing",
+                "so expanding it consumes a codon for nothing", "unit",
             ))
     return tuple(found)
 
@@ -180,7 +207,7 @@ def _solve_cycle(
     """E on one strongly connected set of rules, every rule it calls outside already known."""
     local = {rule: k for k, rule in enumerate(cycle)}
     size = len(cycle)
-    rhs = np.array([cost[i] for i in cycle])
+    rhs = [cost[i] for i in cycle]
     inner: list[tuple[int, int, float]] = []
     for k, i in enumerate(cycle):
         for j, mean in means[i].items():
@@ -188,11 +215,11 @@ def _solve_cycle(
                 inner.append((k, local[j], mean))
             else:
                 rhs[k] += mean * expected[j]
-    if not np.all(np.isfinite(rhs)):
-        worst = math.inf if not np.any(np.isnan(rhs)) else math.nan
+    if not all(math.isfinite(v) for v in rhs):
+        worst = math.nan if any(math.isnan(v) for v in rhs) else math.inf
         return [worst] * size  # every rule of a cycle reaches every other
     if not inner:
-        return [float(rhs[0])]
+        return rhs  # one rule that does not call itself: most rules of most grammars
     if size > DENSE_LIMIT:
         return [math.nan] * size
     matrix = np.zeros((size, size))

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import hashlib
 import math
+from collections.abc import Callable, Sequence
 from collections.abc import Mapping as AbcMapping
-from collections.abc import Sequence
 from dataclasses import dataclass, field
 from os import PathLike
 from pathlib import Path
@@ -13,12 +13,12 @@ from pathlib import Path
 import numpy as np
 
 from dtcc.errors import GrammarError
-from dtcc.grammar.check import check_rules, expected_codons, warnings_for
+from dtcc.grammar.check import check_rules, expected_codons, min_codons, warnings_for
 from dtcc.grammar.mapping import Compiled, compile_rules
 from dtcc.grammar.model import GrammarStats, GrammarWarning, Mapping, Rule
 from dtcc.grammar.parse import parse_rules
 
-__all__ = ["DEFAULT_SAMPLE_DEPTH", "Grammar", "load", "loads"]
+__all__ = ["DEFAULT_SAMPLE_DEPTH", "Grammar", "Progress", "load", "loads"]
 
 DEFAULT_SAMPLE_DEPTH = 20
 """Default derivation depth bound for ``Grammar.sample`` (about 10 if-levels for the
@@ -71,6 +71,7 @@ class Grammar:
             alternatives=sum(len(rule.choices) for rule in self.rules.values()),
             min_depth=self._depths[self.start],
             expected_codons=expected_codons(self.rules, self.start, consume_unit),
+            min_codons=int(min_codons(self.rules, consume_unit)[self.start]),
         )
 
     def min_depth(self, rule: str) -> int:
@@ -94,8 +95,15 @@ class Grammar:
         return mapped.phenotype
 
 
+Progress = Callable[[str], None]
+"""Told the name of each loading stage as it starts (``dtcc grammar check`` logs them)."""
+
+
 def loads(
-    text: str, name: str = "<string>", bindings: AbcMapping[str, int] | None = None
+    text: str,
+    name: str = "<string>",
+    bindings: AbcMapping[str, int] | None = None,
+    progress: Progress | None = None,
 ) -> Grammar:
     """Load a grammar from text; ``name`` is what error messages call the file.
 
@@ -103,13 +111,17 @@ def loads(
         GrammarError: ``name:line:column: what`` for any defect in the grammar.
     """
     digest = hashlib.sha256(text.encode("utf-8")).hexdigest()
-    return _build(text, name, None, digest, bindings)
+    return _build(text, name, None, digest, bindings, progress)
 
 
 def load(
-    path: str | PathLike[str], bindings: AbcMapping[str, int] | None = None
+    path: str | PathLike[str],
+    bindings: AbcMapping[str, int] | None = None,
+    progress: Progress | None = None,
 ) -> Grammar:
     """Load a grammar file; ``bindings`` gives ``GE_RANGE:name`` values (``n_inputs``...).
+
+    ``progress``, if given, is called with each stage's name as it starts.
 
     Raises:
         GrammarError: if the file cannot be read or the grammar is malformed.
@@ -123,7 +135,7 @@ def load(
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise GrammarError(where, f"not UTF-8 text (byte {exc.start})") from None
-    return _build(text, where, where, hashlib.sha256(data).hexdigest(), bindings)
+    return _build(text, where, where, hashlib.sha256(data).hexdigest(), bindings, progress)
 
 
 def _build(
@@ -132,11 +144,16 @@ def _build(
     path: str | None,
     digest: str,
     bindings: AbcMapping[str, int] | None,
+    progress: Progress | None,
 ) -> Grammar:
+    tell = progress or (lambda stage: None)
     text = text.removeprefix("\ufeff")
+    tell(f"parsing {len(text):,} characters")
     rules = parse_rules(text, name, bindings)
+    tell(f"checking {len(rules):,} rules")
     depths = check_rules(rules, name, text)
     assert all(not math.isinf(d) for d in depths.values())
+    tell("compiling")
     return Grammar(
         start=rules[0].name,
         rules={rule.name: rule for rule in rules},

@@ -204,6 +204,9 @@ class GrammarWarning:
 
     where: str
     what: str
+    kind: str = field(default="other", compare=False)
+    """``"unused"`` (a rule the start symbol never reaches) or ``"unit"`` (a rule with one
+    alternative); lets the CLI summarise the harmless kind instead of listing it."""
 
     def __str__(self) -> str:
         return f"{self.where}: {self.what}"
@@ -233,4 +236,8 @@ class GrammarStats:
     min_depth: int
     """Minimum derivation-tree depth of the start symbol (a terminal-only rule has 1)."""
     expected_codons: float
-    """Expected codons a uniformly random, unbounded genotype uses; ``inf`` if unbounded."""
+    """Expected codons a uniformly random, unbounded genotype uses; ``inf`` if unbounded
+    (recursion at or above the critical rate), ``nan`` if not computed (a recursive cycle
+    of more than ``check.DENSE_LIMIT`` rules)."""
+    min_codons: int = 0
+    """Fewest codons any complete derivation reads: the shortest genotype that can map."""

@@ -35,7 +35,7 @@ from dtcc.grammar.model import (
 )
 from dtcc.validate import check_int
 
-__all__ = ["KNOWN_BINDINGS", "MAX_PRODUCTIONS", "parse_rules"]
+__all__ = ["KNOWN_BINDINGS", "MAX_PRODUCTIONS", "decimal_int", "parse_rules"]
 
 # GE_RANGE names dtcc's tasks provide, and PonyGE2's names with the dtcc name each falls
 # back to when the PonyGE2 name itself is not bound.
@@ -279,7 +279,7 @@ class _Build:
         key = token.split(":", 1)[1]
         if key.isdigit():
             where = f"{self._error(pos, '').where}: GE_RANGE:{key[:20]}"
-            count = check_int(where, _int(key), high=MAX_PRODUCTIONS, error=GrammarError)
+            count = check_int(where, decimal_int(key), high=MAX_PRODUCTIONS, error=GrammarError)
         else:
             count = self._binding(pos, key)
         if count < 1:
@@ -306,7 +306,7 @@ class _Build:
         )
 
 
-def _int(digits: str) -> int:
+def decimal_int(digits: str) -> int:
     """A decimal integer however long (``int`` refuses more than 4 300 digits).
 
     A long one only has to compare as too large and say its size, so it stands in as the

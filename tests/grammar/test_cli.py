@@ -15,14 +15,46 @@ from dtcc.resources import grammar_path
 BAD = Path(__file__).parent / "bad"
 
 
-def test_check_prints_statistics_and_warnings(capsys: pytest.CaptureFixture[str]) -> None:
+def _row(out: str, label: str) -> str:
+    """The value cell of a statistics table row."""
+    line = next(line for line in out.splitlines() if line.startswith(f"│ {label} "))
+    return line.rstrip(" │").split()[-1]
+
+
+def test_check_prints_statistics_and_explains_them(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["grammar", "check", str(grammar_path("cartpole_orthogonal"))]) == 0
     out = capsys.readouterr().out
     assert "ok (start <start>)" in out
-    assert "warning: " in out and "unit production: <start>" in out
-    for label, value in [("rules", "9"), ("alternatives", "302"),
-                         ("min derivation depth", "4"), ("expected codons", "inf")]:
-        assert any(label in line and line.rstrip(" │").endswith(value) for line in out.splitlines())
+    for label, value in [("rules", "9"), ("alternatives", "302"), ("min derivation depth", "4"),
+                         ("min codons", "7"), ("expected codons", "inf"), ("warnings", "0"),
+                         ("unit productions", "2")]:
+        assert _row(out, label) == value, label
+    # Issue 10 item 19: the thesis' unit productions are one note saying they are intended,
+    # not a warning per rule, and "inf" comes with one line saying what it means.
+    assert "warning:" not in out
+    notes = [line for line in out.splitlines() if line.startswith("note: ")]
+    assert len(notes) == 2
+    assert "2 unit productions (<start>, <if>)" in notes[0] and "intended" in notes[0]
+    assert "mean number of codons" in notes[1] and "critical or supercritical" in notes[1]
+
+
+def test_finite_expected_codons_need_no_note(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["grammar", "check", "tabular_classifier"]) == 0
+    out = capsys.readouterr().out
+    assert _row(out, "expected codons") == "15.1667"
+    assert "mean number of codons" not in out
+
+
+def test_many_warnings_are_counted_not_listed(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "dead.bnf"
+    path.write_text("<s> ::= x | y\n" + "".join(f"<d{i}> ::= a | b\n" for i in range(50)))
+    assert main(["grammar", "check", str(path)]) == 0
+    out = capsys.readouterr().out
+    warnings = [line for line in out.splitlines() if line.startswith("warning: ")]
+    assert len(warnings) == 11 and warnings[-1] == "warning: ... and 40 more like these"
+    assert _row(out, "warnings") == "50"
 
 
 @pytest.mark.parametrize("name", sorted(p.stem for p in grammar_path("x").parent.glob("*.bnf")))
@@ -96,6 +128,11 @@ def test_sample_shows_line_breaks_escaped(
 
 def test_missing_file_is_an_error(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["grammar", "check", "no_such_grammar_anywhere"]) == 2
+    assert capsys.readouterr().err == (
+        "dtcc: error: no_such_grammar_anywhere: no such file, nor a shipped grammar of that "
+        "name (`dtcc grammar list` names them)\n"
+    )
+    assert main(["grammar", "check", "no/such.bnf"]) == 2
     assert "cannot read grammar" in capsys.readouterr().err
 
 

@@ -114,3 +114,74 @@ def test_checks_scale_to_long_rule_chains() -> None:
     grammar = loads(text)
     assert grammar.stats().min_depth == n + 1
     assert grammar.map([0] * (n + 1)) is not None
+
+
+def _dense_expected_codons(text: str) -> float:
+    """The whole-grammar dense solve the cycle-by-cycle analysis replaced (the oracle)."""
+    grammar = loads(text)
+    names = list(grammar.rules)
+    index = {name: i for i, name in enumerate(names)}
+    matrix = np.zeros((len(names), len(names)))
+    for name, rule in grammar.rules.items():
+        for alternative in rule.choices.listed:
+            for ref in alternative.nonterminals:
+                matrix[index[name], index[ref.name]] += 1.0 / len(rule.choices)
+    reach = [index[grammar.start]]
+    seen = set(reach)
+    while reach:
+        for j in np.flatnonzero(matrix[reach.pop()]):
+            if int(j) not in seen:
+                seen.add(int(j))
+                reach.append(int(j))
+    keep = sorted(seen)
+    sub = matrix[np.ix_(keep, keep)]
+    if max(abs(np.linalg.eigvals(sub))) >= 1.0 - 1e-9:
+        return math.inf
+    solution = np.linalg.solve(np.eye(len(keep)) - sub, np.ones(len(keep)))
+    return float(solution[keep.index(index[grammar.start])])
+
+
+def test_expected_codons_agree_with_a_dense_solve_on_random_grammars() -> None:
+    rng = np.random.default_rng(5)
+    compared = 0
+    for _ in range(300):
+        k = int(rng.integers(1, 8))
+        rules = []
+        for r in range(k):
+            alternatives = [
+                " ".join(f"<r{rng.integers(k)}>" if rng.random() < 0.35 else "x"
+                         for _ in range(int(rng.integers(1, 4))))
+                for _ in range(int(rng.integers(1, 5)))
+            ]
+            rules.append(f"<r{r}> ::= " + " | ".join(alternatives) + "\n")
+        text = "".join(rules)
+        try:
+            expected = _dense_expected_codons(text)
+        except GrammarError:
+            continue
+        got = loads(text).stats().expected_codons
+        if math.isinf(expected):
+            assert math.isinf(got), text
+        else:
+            assert got == pytest.approx(expected, rel=1e-9), text
+        compared += 1
+    assert compared > 150
+
+
+@pytest.mark.parametrize(
+    ("text", "fewest"),
+    [
+        ("<a> ::= x\n", 1),
+        ("<s> ::= <a> <a>\n<a> ::= x | y\n", 3),
+        ("<e> ::= (<e>+<e>) | <v>\n<v> ::= x | y\n", 2),
+        ("<t> ::= if <c> then <t> else <t> | leaf\n<c> ::= <v> < <k>\n<v> ::= a\n<k> ::= 1\n", 1),
+        ("<s> ::= <a> <a> <a>\n<a> ::= <b> <b>\n<b> ::= q | (<a>)\n", 10),
+    ],
+)
+def test_min_codons_is_the_shortest_complete_derivation(text: str, fewest: int) -> None:
+    assert loads(text).stats().min_codons == fewest
+
+
+def test_min_codons_without_unit_consumption() -> None:
+    grammar = loads("<s> ::= <a>\n<a> ::= x | y\n")
+    assert (grammar.stats().min_codons, grammar.stats(consume_unit=False).min_codons) == (2, 1)

@@ -63,7 +63,15 @@ class Lines:
 
 
 class Malformed(Exception):
-    """The text is not in the dialect; Lark's parser will say where and why."""
+    """The text is not in the dialect from offset ``pos`` on; Lark's parser says why.
+
+    ``in_rules`` tells whether a rule head came before ``pos`` (the parser is then inside
+    a rule, where only ``BAD_HEAD`` or an unlexable character can be wrong).
+    """
+
+    def __init__(self, pos: int, in_rules: bool) -> None:
+        super().__init__(pos)
+        self.pos, self.in_rules = pos, in_rules
 
 
 @functools.cache
@@ -98,7 +106,7 @@ def alternatives(text: str) -> Iterator[tuple[Tok | None, int, list[Tok]]]:
     for found in pattern.finditer(text):
         start = found.start()
         if start != pos:
-            raise Malformed(pos)
+            raise Malformed(pos, alt_pos >= 0)
         kind = found.lastgroup or ""
         pos = found.end()
         if kind in ignored:
@@ -107,14 +115,14 @@ def alternatives(text: str) -> Iterator[tuple[Tok | None, int, list[Tok]]]:
             if alt_pos >= 0:
                 yield head, alt_pos, raw
             elif kind == "PIPE":
-                raise Malformed(start)
+                raise Malformed(start, False)
             head = (kind, found.group(), start) if kind == "RULE_HEAD" else None
             alt_pos, raw = (pos if head else start), []
         elif kind == "BAD_HEAD" or (alt_pos < 0 and kind != "WS"):
-            raise Malformed(start)
+            raise Malformed(start, alt_pos >= 0)
         elif alt_pos >= 0:
             raw.append((kind, found.group(), start))
     if pos != len(text):
-        raise Malformed(pos)
+        raise Malformed(pos, alt_pos >= 0)
     if alt_pos >= 0:
         yield head, alt_pos, raw

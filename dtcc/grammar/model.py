@@ -104,7 +104,9 @@ class Grid:
 
     Choice ``k`` is the grid point ``start + k * step``, computed exactly in decimal from
     the literal texts, so ``RANGE(-1, 1, 0.001)`` never holds 2 000 strings and never
-    prints ``0.30000000000000004``.
+    prints ``0.30000000000000004``.  A grid may hold up to 2^62 points (``RANGE(0, 1e9,
+    1e-9)`` loads and maps), but the mapper chooses ``codon % count``, so a GE run whose
+    codons stay below ``codon_max`` only ever reaches the first ``codon_max`` points.
     """
 
     start: Decimal

@@ -116,22 +116,42 @@ def parse_rules(
                 build.head(head)
             build.alternative(pos, raw)
         return build.finish()
-    except Malformed:
-        raise _lark_error(text, name) from None
+    except Malformed as bad:
+        raise _lark_error(text, name, bad) from None
     except GrammarError:
         try:
             for _ in stream:
                 pass
-        except Malformed:
-            raise _lark_error(text, name) from None
+        except Malformed as bad:
+            raise _lark_error(text, name, bad) from None
         raise
 
 
-def _lark_error(text: str, name: str) -> GrammarError:
-    """Lark's parser on text the scanner refused: the error as the reference words it."""
+_PROBE_HEAD = "<_> ::="  # no space after: it would join a line break that starts a BAD_HEAD
+
+
+def _lark_error(text: str, name: str, bad: Malformed) -> GrammarError:
+    """Lark's parser on what the scanner refused: the error as the reference says it.
+
+    Lark is not run on the whole file, whose tree could take it seconds: inside a rule
+    its state at any token boundary is the same, so a rule head plus the text from the
+    refused token to the end of its line suffices (a token's match depends only on the
+    text from its start; none that can be refused spans lines); before the first rule,
+    the text up to that line is only whitespace and the token.
+    """
+    body = bad.pos
+    while body < len(text) and text[body] in "\r\n":
+        body += 1  # a BAD_HEAD starts with the line break before the head
+    end = text.find("\n", body)
+    stop = len(text) if end < 0 else end + 1
+    if bad.in_rules:
+        probe, shift = _PROBE_HEAD + text[bad.pos : stop], bad.pos - len(_PROBE_HEAD)
+    else:
+        probe, shift = text[:stop], 0
     try:
-        parser().parse(text)
+        parser().parse(probe)
     except UnexpectedInput as exc:
+        exc.pos_in_stream = (exc.pos_in_stream or 0) + shift  # type: ignore[assignment]
         return _syntax_error(exc, text, name)
     return GrammarError(f"{name}:1:1", "unexpected input")  # the two never disagree
 

@@ -82,6 +82,18 @@ def test_large_grammars_load_and_check_in_linear_time(shape: str, tmp_path: Path
     assert int(lines) < 40  # 20 000 unit productions are one note, not 20 000 lines
 
 
+def test_a_syntax_error_at_the_end_of_a_large_file_is_found_quickly(tmp_path: Path) -> None:
+    from dtcc.errors import GrammarError
+    from dtcc.grammar import load
+
+    path = write_wide(tmp_path / "wide.bnf")
+    path.write_text(path.read_text() + "<b> : y\n")
+    start = time.process_time()
+    with pytest.raises(GrammarError, match=r"wide\.bnf:2:1: missing '::=' after the rule name"):
+        load(path)
+    assert time.process_time() - start < 10  # Lark's tree of the whole file took ~15 s
+
+
 def test_chain_statistics_are_exact(tmp_path: Path) -> None:
     from dtcc.grammar import load
 

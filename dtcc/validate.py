@@ -25,13 +25,11 @@ def check_int(where: str, value: object, low: int | None = None, high: int | Non
     if isinstance(value, bool) or not isinstance(value, int):
         raise error(where, f"must be an integer, got {value!r}")
     top = _MAX_INT if high is None else high
-    if (low is not None and value < low) or value > top:
-        if low is not None and high is not None:
-            bound = f"in [{low}, {high}]"
-        elif low is not None:
-            bound = f">= {low}"
-        else:
-            bound = f"<= {top}"
+    if low is not None and value < low:
+        bound = f"in [{low}, {high}]" if high is not None else f">= {low}"
+        raise error(where, f"must be {bound}, got {_short(value)}")
+    if value > top:
+        bound = f"in [{low}, {top}]" if low is not None else f"<= {top}"
         raise error(where, f"must be {bound}, got {_short(value)}")
     return value
 
@@ -78,5 +76,7 @@ def check_choice(where: str, value: object, known: Collection[str],
 def _short(value: int | float) -> str:
     """A number for an error line: huge integers are summarised, not printed whole."""
     if isinstance(value, int) and value.bit_length() > 64:
+        if value.bit_length() < 13_000:  # str() of larger ints is refused by CPython
+            return f"an integer of {len(str(abs(value)))} digits"
         return f"an integer of about {int(value.bit_length() * 0.30103) + 1} digits"
     return repr(value)

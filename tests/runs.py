@@ -72,19 +72,20 @@ def resume_extends_exactly(make_config: ConfigMaker, tmp_path: Path) -> bool:
     return final_state(tmp_path / "whole") == final_state(tmp_path / "part")
 
 
-def killed_and_resumed(make_config: ConfigMaker, tmp_path: Path
-                       ) -> tuple[dict[str, Any], dict[str, Any]]:
+def killed_and_resumed(make_config: ConfigMaker, tmp_path: Path, n_p: int = 16,
+                       generations: int = 16) -> tuple[dict[str, Any], dict[str, Any]]:
     """An uninterrupted run and one SIGKILLed mid-way then resumed: their best policies.
 
-    Also asserts that the two runs end in the same search state.
+    Also asserts that the two runs end in the same search state (any run kind: the
+    checkpoint format is shared).
     """
     from dtcc.cli import main
 
-    reference = make_config(tmp_path, n_p=16, generations=16, out="ref")
+    reference = make_config(tmp_path, n_p=n_p, generations=generations, out="ref")
     assert main(["evolve", str(reference), "--quiet"]) == 0
-    killed = make_config(tmp_path, n_p=16, generations=16, out="killed")
+    killed = make_config(tmp_path, n_p=n_p, generations=generations, out="killed")
     generations_done = kill_after_first_checkpoint(killed, tmp_path / "killed" / "checkpoint.json")
-    assert generations_done < 17
+    assert generations_done < generations + 1
     assert main(["evolve", str(killed), "--resume", "--quiet"]) == 0
     assert final_state(tmp_path / "ref") == final_state(tmp_path / "killed")
     return (json.loads((tmp_path / "ref" / "best.policy.json").read_text()),

@@ -186,15 +186,7 @@ def _tabular_toml(tmp_path: Path, n_p: int = 40, generations: int = 4, out: str 
 
 @pytest.mark.e2e
 def test_sigkill_then_resume_ends_identical(tmp_path: Path) -> None:
-    from dtcc.cli import main
-    from tests.runs import final_state, kill_after_first_checkpoint
+    from tests.runs import killed_and_resumed
 
-    reference = _tabular_toml(tmp_path, n_p=60, generations=30, out="ref")
-    assert main(["evolve", str(reference), "--quiet"]) == 0
-    killed = _tabular_toml(tmp_path, n_p=60, generations=30, out="killed")
-    done = kill_after_first_checkpoint(killed, tmp_path / "killed" / "checkpoint.json")
-    assert done < 31
-    assert main(["evolve", str(killed), "--resume", "--quiet"]) == 0
-    assert final_state(tmp_path / "ref") == final_state(tmp_path / "killed")
-    assert same_policy(tmp_path / "ref" / "best.policy.json",
-                       tmp_path / "killed" / "best.policy.json")
+    ref, res = killed_and_resumed(_tabular_toml, tmp_path, n_p=60, generations=30)
+    assert ref["tree"] == res["tree"] and ref["metrics"] == res["metrics"]

@@ -26,18 +26,29 @@ app = typer.Typer(
 
 # (module, sub-app name or None for top-level commands). A module that does not exist yet
 # is skipped so the CLI grows issue by issue.
-_COMMANDS: tuple[tuple[str, str | None], ...] = (
+_COMMANDS: list[tuple[str, str | None]] = [
     ("dtcc.commands.grammar", "grammar"),
     ("dtcc.commands.evolve", None),
     ("dtcc.commands.test", None),
     ("dtcc.commands.compile", None),
     ("dtcc.commands.inspect", None),
     ("dtcc.commands.simplify", None),
-)
+]
 
 
-def _mount() -> None:
-    for module_name, group in _COMMANDS:
+_MOUNTED: set[str] = set()
+
+
+def _mount(args: list[str]) -> None:
+    """Import the invoked subcommand's module only (all of them for help or a typo).
+
+    ``dtcc grammar check`` should not pay for importing gymnasium, sympy and matplotlib.
+    """
+    first = next((a for a in args if not a.startswith("-")), None)
+    wanted = [(m, g) for m, g in _COMMANDS if m.rpartition(".")[2] == first] or _COMMANDS
+    for module_name, group in wanted:
+        if module_name in _MOUNTED:
+            continue
         try:
             module = import_module(module_name)
         except ModuleNotFoundError as exc:
@@ -48,6 +59,7 @@ def _mount() -> None:
             module.register(app)
         else:
             app.add_typer(module.app, name=group)
+        _MOUNTED.add(module_name)
 
 
 @app.callback(invoke_without_command=True)
@@ -68,7 +80,7 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of the console script; returns the exit status."""
     args = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in args
-    _mount()
+    _mount(args)
     try:
         status = app(args=args, prog_name="dtcc", standalone_mode=False)
         if isinstance(status, int) and not isinstance(status, bool):

@@ -42,14 +42,13 @@ from numpy.typing import NDArray
 
 from dtcc.errors import DtccError
 from dtcc.run import Reporter, RunDir, Saved, drive, make_executor
-from dtcc.run.rundir import check_rows
 from dtcc.tabular.config import TabularConfig, dump_toml
 from dtcc.tabular.finish import TabularOutcome, finish
 from dtcc.tabular.nsga2 import non_dominated_sort
 from dtcc.tabular.objectives import INVALID
 from dtcc.tabular.problem import TableEvaluator, prepare
 from dtcc.tabular.search import ScoredPopulation, TableSearch, generation_rng
-from dtcc.tabular.setup import PhenotypeScorer, resolve_config, run_grammar
+from dtcc.tabular.setup import PhenotypeScorer, fingerprint, legacy, resolve_config, run_grammar
 
 __all__ = ["KIND", "TabularOutcome", "evolve_tabular", "resolve_config"]
 
@@ -124,21 +123,6 @@ def _log_row(config: TabularConfig, pop: ScoredPopulation, evaluations: int) -> 
     return row
 
 
-def _fingerprint(config: TabularConfig) -> str:
-    """The configuration minus what may change on resume (workers, generations, out)."""
-    run = dataclasses.replace(config.run, workers=1, out="")
-    return dump_toml(dataclasses.replace(
-        config, run=run, search=dataclasses.replace(config.search, generations=0)))
-
-
-def _legacy(data: dict[str, Any]) -> tuple[str, Saved] | None:
-    """A ``dtcc.tabular.checkpoint/1`` file (before the run framework), read as today's."""
-    if data.get("format") != "dtcc.tabular.checkpoint/1":
-        return None
-    return str(data.get("config")), Saved({"search": data.get("search")},
-                                          check_rows(data.get("log"), "checkpoint.json"))
-
-
 def _restore(config: TabularConfig, saved: Saved | None) -> TableSearch:
     multi = config.multi_objective
     if saved is None:
@@ -180,8 +164,8 @@ def evolve_tabular(config: TabularConfig | Mapping[str, Any] | str | Path,
     resolved = dataclasses.replace(resolved, run=dataclasses.replace(resolved.run,
                                                                      out=str(run_dir.path)))
     prepared = prepare(resolved)
-    saved = run_dir.open(KIND, dump_toml(resolved), _fingerprint(resolved), resume=resume,
-                         force=force, legacy=_legacy)
+    saved = run_dir.open(KIND, dump_toml(resolved), fingerprint(resolved), resume=resume,
+                         force=force, legacy=legacy)
     with run_dir:
         grammar = run_grammar(resolved, prepared, run_dir.path)
         steps = TabularGenerations(resolved, _restore(resolved, saved))

@@ -1,4 +1,4 @@
-"""What a tabular run resolves before its loop: config overrides, its grammar, its scorer.
+"""What a tabular run resolves around its loop: config, fingerprint, grammar, scorer.
 
 The scorer is the parent's side of the Evaluator seam: it maps each genotype once, sends
 only phenotypes it has not scored before to the workers (``TableEvaluator`` jobs are
@@ -19,13 +19,14 @@ from numpy.typing import NDArray
 from dtcc.artifacts import write_text
 from dtcc.grammar import Grammar, load
 from dtcc.ir.limits import DepthError
-from dtcc.run import map_jobs
-from dtcc.tabular.config import TabularConfig, from_dict, load_tabular_config
+from dtcc.run import Saved, map_jobs
+from dtcc.run.rundir import check_rows
+from dtcc.tabular.config import TabularConfig, dump_toml, from_dict, load_tabular_config
 from dtcc.tabular.grammar import table_grammar
 from dtcc.tabular.problem import Prepared, TableEvaluator
 from dtcc.workspace import resolve_grammar
 
-__all__ = ["PhenotypeScorer", "resolve_config", "run_grammar"]
+__all__ = ["PhenotypeScorer", "fingerprint", "legacy", "resolve_config", "run_grammar"]
 
 Floats = NDArray[np.float64]
 Ints = NDArray[np.int64]
@@ -101,3 +102,18 @@ class PhenotypeScorer:
         if len(self.cache) > 200_000:
             self.cache = {t: self.cache[t] for t in texts}
         return np.array([self.cache[t] for t in texts], dtype=np.float64), len(new)
+
+
+def fingerprint(config: TabularConfig) -> str:
+    """The configuration minus what may change on resume (workers, generations, out)."""
+    run = dataclasses.replace(config.run, workers=1, out="")
+    return dump_toml(dataclasses.replace(
+        config, run=run, search=dataclasses.replace(config.search, generations=0)))
+
+
+def legacy(data: dict[str, Any]) -> tuple[str, Saved] | None:
+    """A ``dtcc.tabular.checkpoint/1`` file (before the run framework), read as today's."""
+    if data.get("format") != "dtcc.tabular.checkpoint/1":
+        return None
+    return str(data.get("config")), Saved({"search": data.get("search")},
+                                          check_rows(data.get("log"), "checkpoint.json"))

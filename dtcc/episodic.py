@@ -65,7 +65,7 @@ class FitnessWorker:
     def __init__(self, config: RunConfig) -> None:
         task = task_for(config)
         delta = config.fitness.early_stopping
-        early = EarlyStopping(delta) if delta else None
+        early = EarlyStopping(delta, config.fitness.early_stopping_score) if delta else None
         self._evaluator = Evaluator(task, config.qlearning, config.fitness.episodes, early,
                                     Features(config.task.features))
         self._trees = TreeCache(task, config.grammar.path)

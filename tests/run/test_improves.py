@@ -10,6 +10,7 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 
 from dtcc.config import from_dict
@@ -63,3 +64,24 @@ def test_tabular_run_improves_on_breast_cancer(tmp_path: Path) -> None:
     outcome = evolve_tabular(data, tmp_path / "t")
     first, last = _improved(outcome.log, "mean_accuracy")
     assert last > first + 0.02, (first, last)
+
+
+def test_the_early_stopping_score_reaches_the_worker() -> None:
+    from dataclasses import replace
+
+    from dtcc.episodic import FitnessWorker, Job
+    from dtcc.ir import parse
+    from dtcc.tasks import get_task
+
+    base = from_dict(_gym("CartPole-v1", "cartpole_orthogonal.bnf", Path("unused"),
+                          {"fitness": {"episodes": 40, "early_stopping": 5}}))
+    tree = "if x[2] < 0 then leaf else leaf"
+    parse(tree, get_task("CartPole-v1").signature)
+    seed = np.random.SeedSequence(3)
+    fitness = {}
+    for score in ("all", "window"):
+        config = replace(base, fitness=replace(base.fitness, early_stopping_score=score))
+        worker = FitnessWorker(config)
+        fitness[score] = worker(Job(tree, seed)).fitness
+        worker.close()
+    assert fitness["all"] != fitness["window"], fitness

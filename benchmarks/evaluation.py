@@ -14,8 +14,8 @@
 All three use ``gymnasium.make(id, disable_env_checker=True)`` (TimeLimit kept), the same
 Q-learning parameters and the same episode seeds. Two trees: ``early`` (the structure of an
 evolved tree whose untrained leaves fail in ~20 steps) and ``late`` (the solved 2-split tree
-of ``tests/data/quick_cartpole.policy.json`` with learned leaves, seeded so that every
-episode lasts the full 500 steps). Measurements are interleaved per repeat and the medians
+of ``tests/data/quick_cartpole.policy.json`` with learned leaves, seeded so that 9
+episodes in 10 last the full 500 steps). Measurements are interleaved per repeat and the medians
 reported, in process CPU time by default (other jobs on a shared machine inflate wall time
 unevenly; ``--clock wall`` for perf_counter). Last lines, one per tree:
 ``<tree>: overhead=<b/a> speedup_vs_thesis=<c/b>``. Results: ``evaluation.json`` under
@@ -203,11 +203,15 @@ def thesis_loop(env: Any, tree: Tree, seeds: list[int], seed: int,
 
 
 def late_seed(task: TaskSpec, tree: Tree, episodes: int) -> int:
-    """The first seed whose training episodes of ``tree`` all last 500 steps."""
+    """The first seed whose training episodes of ``tree`` last 500 steps 9 times in 10.
+
+    (ε-greedy exploration ends an episode early now and then.)
+    """
     for seed in range(200):
-        if all(len(episode) == 500 for episode in record_actions(task, tree, seed, episodes)):
+        lengths = [len(e) for e in record_actions(task, tree, seed, episodes)]
+        if sum(n == 500 for n in lengths) >= 0.9 * episodes:
             return seed
-    raise SystemExit("no seed in 0..199 keeps the late tree up for 500 steps every episode")
+    raise SystemExit("no seed in 0..199 keeps the late tree up for 500 steps 9 times in 10")
 
 
 def measure(task: TaskSpec, tree: Tree, seed: int, episodes: int,

@@ -35,7 +35,7 @@ CASES: list[tuple[str, str, str]] = [
     # item 10: tracebacks
     ("400-digit constant", json.dumps(cartpole_doc()).replace('"const": -0.018',
                                                                f'"const": {BIG}'),
-     "tree.if.args[1].const: must be a finite number, got an integer of about 401 digits"),
+     "tree.if.args[1].const: must be a finite number, got an integer of 400 digits"),
     ("5000-digit constant", json.dumps(cartpole_doc()).replace('"const": -0.018',
                                                                 f'"const": {BIG * 13}'),
      "not a readable JSON number"),

@@ -156,9 +156,11 @@ def _mermaid(program: Program) -> list[str]:
 
 
 def _bound(value: float) -> str:
+    """An input bound, exact (it is the task's own number), with the rules' true minus."""
     if math.isinf(value):
         return "∞" if value > 0 else "−∞"
-    return format_float(value)
+    text = format_float(value)
+    return "−" + text[1:] if text.startswith("-") else text
 
 
 def _legend(program: Program) -> list[list[str]]:

@@ -168,3 +168,17 @@ def test_hostile_text_stays_literal() -> None:
     for line in text.splitlines():
         if line.startswith("| "):
             assert len(re.findall(r"(?<!\\)\|", line)) == line.count(" | ") + 2, line
+
+
+def test_every_negative_number_on_the_sheet_has_the_true_minus() -> None:
+    """Issue 10, item 19: the inputs table printed -4.8 where the rules print −0.018."""
+    import re
+    from pathlib import Path
+
+    from dtcc.emit import render
+    from dtcc.policy import load
+
+    policy = load(Path(__file__).resolve().parents[1] / "data" / "quick_cartpole.policy.json")
+    sheet = render(policy, "markdown", "policy")["policy.md"]
+    assert "−4.8 … 4.8" in sheet and "−0.018" in sheet
+    assert re.search(r"(?<![\w.])-\d", sheet) is None

@@ -132,7 +132,7 @@ def test_metrics_table_shows_dashes_for_missing_scores() -> None:
 def test_title_legend_and_provenance() -> None:
     text = sheet(policies.cartpole())
     assert text.startswith("# Rule sheet: CartPole-v1\n")
-    assert "| 2 | `pole_angle` | pole angle θ | θ | rad | -0.418 … 0.418 |" in text
+    assert "| 2 | `pole_angle` | pole angle θ | θ | rad | −0.418 … 0.418 |" in text
     assert "| grammar | `grammars/cartpole_orthogonal.bnf` |" in text
     assert "| passes | `algebra`, `deadcode`, `merge` |" in text
     assert "| seed | `42` |" in text and "| generation | `17` |" in text

@@ -22,10 +22,9 @@ def test_readme_python_example_runs() -> None:
 
 RESULTS = ROOT / "benchmarks" / "results"
 # Results made before benchmarks recorded their command (the README names the command that
-# regenerates each): a 35-minute run kept for the record (not in the README) and the
-# CART comparison. Re-run them with --write to stamp them, then remove them from here.
-UNSTAMPED = {("continuous.json", "LunarLanderContinuous-v3"),
-             ("tabular.json", "")}
+# regenerates each): a 35-minute run kept for the record (not in the README). Re-run it
+# with --write to stamp it, then remove it from here.
+UNSTAMPED = {("continuous.json", "LunarLanderContinuous-v3")}
 
 
 def _commands(name: str, data: dict[str, object]) -> list[tuple[tuple[str, str], object]]:

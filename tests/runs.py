@@ -13,6 +13,29 @@ from pathlib import Path
 from typing import Any
 
 
+def tiny_cartpole(path: Path, out: Path, *, n_p: int = 4, generations: int = 1,
+                  workers: int = 1, genotype_length: int = 100) -> Path:
+    """Write a CartPole config small enough for a test run (seconds) and return its path."""
+    path.write_text(f"""
+[task]
+env = "CartPole-v1"
+[grammar]
+path = "cartpole_orthogonal.bnf"
+[ge]
+n_p = {n_p}
+genotype_length = {genotype_length}
+[fitness]
+episodes = 2
+[test]
+episodes = 2
+[run]
+generations = {generations}
+workers = {workers}
+out = "{out}"
+""")
+    return path
+
+
 def final_state(run: Path) -> dict[str, Any]:
     """A checkpoint's search state without wall-clock times (which differ between runs)."""
     data = json.loads((run / "checkpoint.json").read_text())

@@ -9,25 +9,8 @@ import pytest
 
 from dtcc.cli import main
 from dtcc.episodic import LOG_COLUMNS
-from tests.runs import final_state
+from tests.runs import final_state, tiny_cartpole
 from tests.tabular.test_run import _tabular_toml
-
-TINY = """
-[task]
-env = "CartPole-v1"
-[grammar]
-path = "cartpole_orthogonal.bnf"
-[ge]
-n_p = 6
-genotype_length = 100
-[fitness]
-episodes = 2
-[test]
-episodes = 2
-[run]
-generations = {generations}
-out = "{out}"
-"""
 
 
 def _as_version_1(checkpoint: Path) -> None:
@@ -46,9 +29,8 @@ def _as_tabular_version_1(checkpoint: Path) -> None:
 
 
 def _gym(tmp_path: Path, out: str, generations: int) -> Path:
-    path = tmp_path / f"{out}.toml"
-    path.write_text(TINY.format(generations=generations, out=tmp_path / out))
-    return path
+    return tiny_cartpole(tmp_path / f"{out}.toml", tmp_path / out, n_p=6,
+                         generations=generations)
 
 
 @pytest.mark.e2e

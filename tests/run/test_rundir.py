@@ -13,31 +13,13 @@ import pytest
 
 from dtcc.errors import DtccError
 from dtcc.run import RunDir
-
-TINY = """
-[task]
-env = "CartPole-v1"
-[grammar]
-path = "cartpole_orthogonal.bnf"
-[ge]
-n_p = {n_p}
-genotype_length = 100
-[fitness]
-episodes = 2
-[test]
-episodes = 2
-[run]
-generations = {generations}
-workers = {workers}
-out = "{out}"
-"""
+from tests.runs import tiny_cartpole
 
 
 def _config(tmp_path: Path, out: Path, generations: int = 1, n_p: int = 4,
             workers: int = 1) -> Path:
-    path = tmp_path / f"{out.name}.toml"
-    path.write_text(TINY.format(n_p=n_p, generations=generations, workers=workers, out=out))
-    return path
+    return tiny_cartpole(tmp_path / f"{out.name}.toml", out, n_p=n_p, generations=generations,
+                         workers=workers)
 
 
 def _dtcc(*args: str, **kwargs: object) -> subprocess.CompletedProcess[str]:

@@ -217,15 +217,17 @@ class EpisodicGenerations(Generations, Protocol):
 def run_episodic(config: RunConfig, run_dir: RunDir, kind: str,
                  build: Callable[[Mapper, Saved | None], EpisodicGenerations], *,
                  resume: bool, force: bool, reporter: Reporter | None,
-                 clock: Callable[[], float]) -> RunOutcome[Best]:
+                 clock: Callable[[], float], grammar: Grammar | None) -> RunOutcome[Best]:
     """What every gymnasium run kind does around its generations: resolve, open, drive.
 
     ``build`` composes the kind's search from the mapper and the saved state (None for a
     new run); the rest — grammar, run directory, workers holding a ``FitnessWorker`` —
-    is the same for all of them.
+    is the same for all of them. ``grammar`` is the one ``grammar_for(config, task)``
+    already gave the caller (it is loaded and checked here otherwise).
     """
-    task = task_for(config)
-    mapper = Mapper(grammar_for(config, task), config.grammar.max_wraps)
+    if grammar is None:
+        grammar = grammar_for(config, task_for(config))
+    mapper = Mapper(grammar, config.grammar.max_wraps)
     saved = open_run(config, run_dir, kind, resume=resume, force=force)
     try:
         steps = build(mapper, saved)

@@ -35,6 +35,7 @@ from dtcc.episodic import (
 )
 from dtcc.errors import ConfigError
 from dtcc.ge import GrammaticalEvolution
+from dtcc.grammar import Grammar
 from dtcc.run import Reporter, RunDir, RunOutcome, Saved, map_jobs
 from dtcc.workspace import task_for
 
@@ -88,8 +89,8 @@ class DiscreteGenerations:
 
 
 def evolve(config: RunConfig, run_dir: RunDir, *, resume: bool = False, force: bool = False,
-           reporter: Reporter | None = None,
-           clock: Callable[[], float] = time.monotonic) -> RunOutcome[Best]:
+           reporter: Reporter | None = None, clock: Callable[[], float] = time.monotonic,
+           grammar: Grammar | None = None) -> RunOutcome[Best]:
     """Run (or resume) the search ``config`` describes into ``run_dir``.
 
     A task with continuous actions runs the chapter-4 co-evolution kind instead.
@@ -97,7 +98,7 @@ def evolve(config: RunConfig, run_dir: RunDir, *, resume: bool = False, force: b
     task = task_for(config)
     if task.output_kind == "continuous":
         return coevolve(config, run_dir, resume=resume, force=force, reporter=reporter,
-                        clock=clock)
+                        clock=clock, grammar=grammar)
     if config.coevo is not None:
         raise ConfigError("coevo", f"co-evolves continuous action sets, but {task.id}'s "
                           "actions are discrete; remove the [coevo] table")
@@ -109,4 +110,4 @@ def evolve(config: RunConfig, run_dir: RunDir, *, resume: bool = False, force: b
                                    read_best(saved.state, str(run_dir.checkpoint)))
 
     return run_episodic(config, run_dir, KIND, build, resume=resume, force=force,
-                        reporter=reporter, clock=clock)
+                        reporter=reporter, clock=clock, grammar=grammar)

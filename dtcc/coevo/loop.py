@@ -38,6 +38,7 @@ from dtcc.episodic import (
     summary,
 )
 from dtcc.ge import GrammaticalEvolution
+from dtcc.grammar import Grammar
 from dtcc.rl import INVALID_FITNESS, ActionTable
 from dtcc.run import Reporter, RunDir, RunOutcome, Saved, map_jobs
 from dtcc.workspace import task_for
@@ -139,8 +140,8 @@ def _restore(config: RunConfig, params: CoevoParams, mapper: Mapper,
 
 
 def coevolve(config: RunConfig, run_dir: RunDir, *, resume: bool = False, force: bool = False,
-             reporter: Reporter | None = None,
-             clock: Callable[[], float] = time.monotonic) -> RunOutcome[Best]:
+             reporter: Reporter | None = None, clock: Callable[[], float] = time.monotonic,
+             grammar: Grammar | None = None) -> RunOutcome[Best]:
     """Run (or resume) a co-evolution of trees and action sets into ``run_dir``."""
     config = with_coevo(config)
     params = config.coevo or CoevoParams()
@@ -150,4 +151,4 @@ def coevolve(config: RunConfig, run_dir: RunDir, *, resume: bool = False, force:
         return _restore(config, params, mapper, bounds, saved, str(run_dir.checkpoint))
 
     return run_episodic(config, run_dir, KIND, build, resume=resume, force=force,
-                        reporter=reporter, clock=clock)
+                        reporter=reporter, clock=clock, grammar=grammar)

@@ -103,7 +103,7 @@ def _evolve(
     grammar_obj = grammar_for(cfg, task)
     with RunDir(cfg.run.out) as run_dir:  # locked until the compiled outputs are written
         outcome = evolve(cfg, run_dir, resume=resume, force=force,
-                         reporter=ConsoleReporter(console))
+                         reporter=ConsoleReporter(console), grammar=grammar_obj)
         if not outcome.finished:
             last = outcome.rows[-1]["generation"] if outcome.rows else "—"
             Console(stderr=True).print(

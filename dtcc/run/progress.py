@@ -34,7 +34,7 @@ class ConsoleReporter(Reporter):
         self._total = self._done = self._per_gen = 1
         self._first = 0
         self._started = self._tick = self._said = time.monotonic()
-        self._count = self._evaluated = 0
+        self._count = 0
 
     def start(self, total: int, done: int, per_generation: int) -> None:
         """Open the bar in units of evaluations, so the ETA moves within a generation."""
@@ -53,7 +53,6 @@ class ConsoleReporter(Reporter):
     def evaluated(self, count: int) -> None:
         """Advance by finished evaluations."""
         self._count += count
-        self._evaluated += count
         if self.live:
             self.progress.advance(self._task, count)
         elif time.monotonic() - self._said >= self.every and not self.console.quiet:

@@ -76,12 +76,16 @@ class FitnessConfig:
     newer is lower (chapter 3.2, LunarLander); 0 disables it."""
     early_stopping_score: Literal["all", "window"] = "all"
     """With early stopping, the fitness: mean of all episodes (Algorithm 3) or last window."""
+    backend: Literal["auto", "native", "gymnasium"] = "auto"
+    """Where episodes run: numba kernels ("native"), gymnasium's environments, or "auto"
+    (native where the task has a kernel). Both give the same numbers; only speed differs."""
 
     def __post_init__(self) -> None:
         check_int("fitness.episodes", self.episodes, low=1)
         check_int("fitness.early_stopping", self.early_stopping, low=0)
         check_choice("fitness.early_stopping_score", self.early_stopping_score,
                      ("all", "window"))
+        check_choice("fitness.backend", self.backend, ("auto", "native", "gymnasium"))
 
 
 @dataclass(frozen=True)

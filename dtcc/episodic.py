@@ -23,7 +23,14 @@ from dtcc.ir import parse
 from dtcc.ir.limits import DepthError
 from dtcc.ir.nodes import Tree
 from dtcc.ir.program import Features
-from dtcc.rl import INVALID_FITNESS, ActionTable, EarlyStopping, Evaluator, TrainResult
+from dtcc.rl import (
+    INVALID_FITNESS,
+    ActionTable,
+    EarlyStopping,
+    TrainResult,
+    make_evaluator,
+    warm_up,
+)
 from dtcc.run import Generations, Reporter, RunDir, RunOutcome, Saved, drive, make_executor
 from dtcc.run.rundir import rows_from_lists
 from dtcc.tasks import TaskSpec
@@ -66,8 +73,9 @@ class FitnessWorker:
         task = task_for(config)
         delta = config.fitness.early_stopping
         early = EarlyStopping(delta, config.fitness.early_stopping_score) if delta else None
-        self._evaluator = Evaluator(task, config.qlearning, config.fitness.episodes, early,
-                                    Features(config.task.features))
+        self._evaluator = make_evaluator(task, config.qlearning, config.fitness.episodes,
+                                         early, Features(config.task.features),
+                                         config.fitness.backend)
         self._trees = TreeCache(task, config.grammar.path)
 
     def close(self) -> None:
@@ -185,9 +193,14 @@ def summary(row: dict[str, Any]) -> str:
 
 
 def fingerprint(config: RunConfig) -> str:
-    """The configuration minus what may change on resume (workers, generations, out)."""
+    """The configuration minus what may change on resume.
+
+    Workers, generations, the output directory, and the backend (whose numbers are the
+    same either way) may all differ between a run and its resume.
+    """
     run = replace(config.run, workers=1, generations=0, out="")
-    return dump_toml(replace(config, run=run))
+    fitness = replace(config.fitness, backend="auto")
+    return dump_toml(replace(config, run=run, fitness=fitness))
 
 
 def _legacy(data: dict[str, Any]) -> tuple[str, Saved] | None:
@@ -229,6 +242,8 @@ def run_episodic(config: RunConfig, run_dir: RunDir, kind: str,
         grammar = grammar_for(config, task_for(config))
     mapper = Mapper(grammar, config.grammar.max_wraps)
     saved = open_run(config, run_dir, kind, resume=resume, force=force)
+    # Compiled once here, so forked workers inherit the kernels instead of compiling them.
+    warm_up(config.fitness.backend, task_for(config), Features(config.task.features))
     try:
         steps = build(mapper, saved)
         rows = list(saved.rows) if saved else []

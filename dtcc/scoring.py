@@ -6,7 +6,7 @@ import numpy as np
 
 from dtcc.errors import PolicyError
 from dtcc.policy import Policy
-from dtcc.rl import Evaluator, TestResult
+from dtcc.rl import TestResult, make_evaluator
 from dtcc.tasks import TaskSpec, get_task
 
 __all__ = ["TEST_SPAWN_KEY", "check_fits", "policy_task", "test_policy"]
@@ -28,10 +28,13 @@ def test_policy(policy: Policy, task: TaskSpec, episodes: int, seed: int,
     check_fits(policy, task)
     outputs = policy.program.outputs
     table = outputs.table if outputs.kind == "continuous" else None
-    with Evaluator(task, None, 1, None, policy.program.features) as evaluator:
+    evaluator = make_evaluator(task, None, 1, None, policy.program.features)
+    try:
         return evaluator.evaluate(policy.program.tree, policy.leaf_actions(), episodes,
                                   np.random.SeedSequence(seed, spawn_key=TEST_SPAWN_KEY), noise,
                                   table)
+    finally:
+        evaluator.close()
 
 
 def policy_task(policy: Policy, command: str = "dtcc test") -> TaskSpec:

@@ -50,7 +50,8 @@ def visits(tree: Tree, task: TaskSpec, episodes: int, seed: int | np.random.Seed
         DtccError: A learned leaf without an action in ``leaf_actions``.
     """
     # Imported here so that importing dtcc.passes does not import gymnasium.
-    from dtcc.rl.fitness import evaluate_greedy, resolve_leaves
+    from dtcc.rl.backend import evaluate_greedy
+    from dtcc.rl.fitness import resolve_leaves
 
     resolved = resolve_leaves(tree, leaf_actions, slots=table is not None)
     result = evaluate_greedy(resolved, None, task, episodes, seed, features=features,

@@ -20,12 +20,13 @@ import numpy as np
 
 from dtcc.rl.qlearning import LeafTables, QParams, UniformStream
 
-__all__ = ["EnvStep", "episode_seeds", "generator", "greedy_episode", "learning_episode",
+__all__ = ["BRANCHES", "EnvStep", "episode_seeds", "generator", "greedy_episode",
+           "learning_episode",
            "seed_sequence"]
 
 EnvStep = Callable[[int], tuple[Any, Any, Any, Any, Any]]
 TreeFn = Callable[[tuple[float, ...]], int]
-_BRANCH: Final = {"train": 0, "test": 1, "q": 2, "noise": 3}
+BRANCHES: Final = {"train": 0, "test": 1, "q": 2, "noise": 3}
 _TOP_BIT: Final = 1 << 63
 
 
@@ -37,7 +38,7 @@ def seed_sequence(seed: int | np.random.SeedSequence) -> np.random.SeedSequence:
 def _branch(seed: int | np.random.SeedSequence, name: str) -> np.random.SeedSequence:
     # Built from entropy + spawn key rather than .spawn(), which would mutate the parent.
     root = seed_sequence(seed)
-    return np.random.SeedSequence(root.entropy, spawn_key=(*root.spawn_key, _BRANCH[name]))
+    return np.random.SeedSequence(root.entropy, spawn_key=(*root.spawn_key, BRANCHES[name]))
 
 
 def episode_seeds(seed: int | np.random.SeedSequence, n: int,

@@ -2,7 +2,8 @@
 
 ``Evaluator`` is what a worker process holds: it builds the task's environment once and
 reuses it for every tree it is handed, so a generation costs environment *steps*, not
-environment constructions. ``train`` and ``evaluate_greedy`` are one-shot conveniences.
+environment constructions. It is the gymnasium backend and the reference the native one
+(``dtcc.rl.native``) must match; ``dtcc.rl.backend`` chooses between them.
 
 Continuous tasks (thesis chapter 4) use the same Q-learning over *slots*: each call gets an
 action table (one row of ``s_a`` numbers per slot), the leaves learn which slot to pick, and
@@ -39,7 +40,7 @@ from dtcc.tasks import TaskSpec, feature_stage
 from dtcc.validate import check_choice, check_int
 
 __all__ = ["INVALID_FITNESS", "ActionTable", "EarlyStopping", "Evaluator", "TestResult",
-           "TrainResult", "evaluate_greedy", "resolve_leaves", "train"]
+           "TrainResult", "fixed_actions", "resolve_leaves", "summarise_test"]
 
 ActionTable = tuple[tuple[float, ...], ...]
 """Continuous actions, one row of ``s_a`` components per slot (chapter 4's action set)."""
@@ -119,8 +120,12 @@ class TestResult:
     steps: int
 
 
-def _fixed_actions(tree: Tree, n_actions: int, learned: int, slots: bool = False) -> list[int]:
-    """Per leaf id: a fixed leaf's action (or slot), ``learned`` for a ``Learned`` one."""
+def fixed_actions(tree: Tree, n_actions: int, learned: int, slots: bool = False) -> list[int]:
+    """Per leaf id: a fixed leaf's action (or slot), ``learned`` for a ``Learned`` one.
+
+    Raises:
+        DtccError: A fixed leaf names an action (or slot) the task does not have.
+    """
     rows = [learned] * (max(leaf.id for leaf in leaves(tree)) + 1)
     for leaf in leaves(tree):
         match leaf.output:
@@ -216,7 +221,7 @@ class Evaluator:
         params, es = self.qparams, self.early_stopping
         n_actions, step = self._decoding(table)
         fn = self._tree_fn(tree)
-        forced = _fixed_actions(tree, n_actions, -1, self._slots)
+        forced = fixed_actions(tree, n_actions, -1, self._slots)
         seed = seed_sequence(seed)  # built once: both streams branch from it
         rng = generator(seed, "q")
         tables = LeafTables.create(len(forced), n_actions, params, rng)
@@ -252,7 +257,7 @@ class Evaluator:
                                       f"{episodes}, {noise_sigma}")
         n_actions, step = self._decoding(table)
         resolved = resolve_leaves(tree, leaf_actions, slots=self._slots)
-        actions = _fixed_actions(resolved, n_actions, 0, self._slots)
+        actions = fixed_actions(resolved, n_actions, 0, self._slots)
         fn = self._tree_fn(tree)
         counts = [0] * len(actions)
         noise = None
@@ -266,12 +271,13 @@ class Evaluator:
             ret, used = greedy_episode(step, obs, fn, actions, counts, noise)
             returns.append(ret)
             steps += used
-        return _test_result(returns, steps, self.task.solve_threshold,
+        return summarise_test(returns, steps, self.task.solve_threshold,
                             {leaf.id: counts[leaf.id] for leaf in leaves(tree)})
 
 
-def _test_result(returns: list[float], steps: int, threshold: float,
-                 visits: dict[int, int]) -> TestResult:
+def summarise_test(returns: list[float], steps: int, threshold: float,
+                visits: dict[int, int]) -> TestResult:
+    """The summary of greedy test episodes (every backend reports through this one)."""
     mean = statistics.fmean(returns)
     return TestResult(
         returns=tuple(returns), mean=mean, std=statistics.pstdev(returns),
@@ -279,44 +285,3 @@ def _test_result(returns: list[float], steps: int, threshold: float,
         solved_share=sum(r >= threshold for r in returns) / len(returns),
         solved=bool(mean >= threshold), leaf_visits=visits, steps=steps,
     )
-
-
-def train(tree: Tree, task: TaskSpec, qparams: QParams, n_episodes: int,
-          seeds: int | np.random.SeedSequence, early_stopping: EarlyStopping | None = None,
-          *, features: Features | None = None, table: ActionTable | None = None) -> TrainResult:
-    """Train a tree's leaves by Q-learning for ``n_episodes`` (Algorithm 3).
-
-    Args:
-        tree: The tree; ``Learned`` leaves learn, ``Action(k)`` leaves always take ``k``.
-        task: A discrete-action task, or a continuous one with ``table``.
-        qparams: Q-learning hyperparameters.
-        n_episodes: Training episodes (n_e), fewer if early stopping triggers.
-        seeds: Root seed: the training episodes' reset seeds and the Q-learning Generator
-            (initial values, ε decisions) both derive from it.
-        early_stopping: Optional stopping rule (thesis LunarLander setup).
-        features: Optional feature stage applied to every observation before the tree.
-        table: The action table of a continuous task (leaves learn which row to send).
-    """
-    with Evaluator(task, qparams, n_episodes, early_stopping, features) as evaluator:
-        return evaluator.train(tree, seeds, table)
-
-
-def evaluate_greedy(tree: Tree, leaf_actions: Mapping[int, int] | None, task: TaskSpec,
-                    episodes: int, seed: int | np.random.SeedSequence,
-                    noise_sigma: float = 0.0, *, features: Features | None = None,
-                    table: ActionTable | None = None) -> TestResult:
-    """Test a tree greedily, learning off, on episodes disjoint from any training episode.
-
-    Args:
-        tree: The tree; ``Learned`` leaves take ``leaf_actions[id]``.
-        leaf_actions: Greedy action per learned leaf id (``TrainResult.leaf_actions()``).
-        task: A discrete-action task.
-        episodes: Number of test episodes (the thesis uses 100).
-        seed: Root seed; test reset seeds come from a stream disjoint from training's.
-        noise_sigma: Standard deviation of Gaussian noise added to every raw observation
-            component before the feature stage (robustness tests); 0 for none.
-        features: Optional feature stage, as in training.
-        table: The action table of a continuous task; ``Slot(k)`` leaves send row ``k``.
-    """
-    with Evaluator(task, None, 1, None, features) as evaluator:
-        return evaluator.evaluate(tree, leaf_actions, episodes, seed, noise_sigma, table)

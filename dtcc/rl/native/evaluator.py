@@ -1,0 +1,213 @@
+"""The native backend's Evaluator: the gymnasium ``Evaluator``'s answers, at kernel speed.
+
+It takes the same arguments and returns the same ``TrainResult``/``TestResult`` as
+``dtcc.rl.fitness.Evaluator``, computed by the numba kernels: the seeds, the Q-table's
+initial values and the ε-greedy stream come from the very same ``SeedSequence`` branches
+(the Q Generator's PCG64 state is handed to the kernel after the initial values are drawn),
+so for one seed both backends agree number for number. Early stopping runs the kernel in
+ranges of Δ_e episodes and asks the same ``EarlyStopping.should_stop`` in between. Noisy
+test episodes (``noise_sigma > 0``) draw Gaussian noise from numpy, so they go to the
+gymnasium evaluator, built on first use.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+from collections import OrderedDict
+from collections.abc import Mapping
+from types import TracebackType
+from typing import Any, Final
+
+import numpy as np
+
+from dtcc.errors import ConfigError, DtccError
+from dtcc.ir.leaves import resolve_leaves
+from dtcc.ir.nodes import Leaf, Learned, Tree
+from dtcc.ir.program import Features
+from dtcc.ir.walk import leaves
+from dtcc.rl.episodes import BRANCHES
+from dtcc.rl.fitness import (
+    INVALID_FITNESS,
+    ActionTable,
+    EarlyStopping,
+    Evaluator,
+    TestResult,
+    TrainResult,
+    fixed_actions,
+    summarise_test,
+)
+from dtcc.rl.native.envs import first_observations, push_cost, reset_states
+from dtcc.rl.native.kernel import greedy_episodes, train_episodes
+from dtcc.rl.native.lower import lower
+from dtcc.rl.native.rng import branch_entropy, episode_stream
+from dtcc.rl.native.tasks import ACROBOT, ENV_CODES, N_OBS, native_code
+from dtcc.rl.qlearning import QParams
+from dtcc.tasks import TaskSpec, get_task, program_inputs
+
+__all__ = ["NativeEvaluator", "warm_up"]
+
+_CACHE_SIZE: Final = 4096
+_Array = np.ndarray[Any, Any]
+
+
+class NativeEvaluator:
+    """Trains and tests trees with the numba kernels; same interface as ``Evaluator``."""
+
+    def __init__(self, task: TaskSpec, qparams: QParams | None = None, n_episodes: int = 10,
+                 early_stopping: EarlyStopping | None = None,
+                 features: Features | None = None) -> None:
+        """Check the task has a native form and prepare the feature stage's arrays.
+
+        Raises:
+            DtccError: The task (or its feature stage) has no native implementation.
+        """
+        code = native_code(task, features)
+        if code is None:
+            raise DtccError(f"task {task.id}", "has no native implementation; native tasks: "
+                            f"{', '.join(ENV_CODES)} with features identity or minmax")
+        if n_episodes < 1:
+            raise ConfigError("n_episodes", f"must be >= 1, got {n_episodes}")
+        self.task, self.env_code = task, code
+        self.qparams = qparams or QParams()
+        self.n_episodes, self.early_stopping, self.features = n_episodes, early_stopping, features
+        self.max_steps = int(task.max_episode_steps or 0)
+        self._slots = task.output_kind == "continuous"
+        self._scaling = self._scaling_arrays(features)
+        self._params = self._parameters()
+        self._trees: OrderedDict[Tree, tuple[_Array, ...]] = OrderedDict()
+        self._gymnasium: Evaluator | None = None
+
+    def _scaling_arrays(self, features: Features | None) -> tuple[_Array, _Array]:
+        """The min-max stage's lows and spans (as ``dtcc.ir.features``), empty for identity."""
+        if features is None or features.kind == "identity":
+            return np.zeros(0), np.zeros(0)
+        inputs = program_inputs(self.task, features)
+        low = np.array([s.low for s in inputs], dtype=np.float64)
+        span = np.array([s.high - s.low for s in inputs], dtype=np.float64)
+        return low, span
+
+    def __enter__(self) -> NativeEvaluator:
+        return self
+
+    def __exit__(self, kind: type[BaseException] | None, value: BaseException | None,
+                 traceback: TracebackType | None) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """Release the gymnasium evaluator of noisy tests, if one was built."""
+        if self._gymnasium is not None:
+            self._gymnasium.close()
+
+    def _flat(self, tree: Tree) -> tuple[_Array, ...]:
+        """The lowered tree as the kernels' arguments, cached (populations repeat trees)."""
+        flat = self._trees.get(tree)
+        if flat is None:
+            low = lower(tree)
+            flat = (low.nodes, low.values, low.code, low.consts,
+                    np.array([low.root, low.stack], dtype=np.int64))
+            self._trees[tree] = flat
+            if len(self._trees) > _CACHE_SIZE:
+                self._trees.popitem(last=False)
+        return flat
+
+    def _decoding(self, table: ActionTable | None) -> tuple[int, _Array, _Array]:
+        """Choices per leaf, and a continuous task's push and action cost per slot.
+
+        Raises:
+            DtccError: As ``Evaluator``: a continuous task needs a table, a discrete one none.
+        """
+        if not self._slots:
+            if table is not None:
+                raise DtccError(f"task {self.task.id}", "a discrete task takes no action table")
+            return self.task.n_actions, np.zeros(0), np.zeros(0)
+        if not table or any(len(row) != 1 for row in table):
+            raise DtccError(f"task {self.task.id}", "needs an action table of rows of 1 "
+                            "numbers (one per action component)")
+        pushes = np.array([float(row[0]) for row in table], dtype=np.float64)
+        return len(table), pushes, np.array([push_cost(p) for p in pushes.tolist()])
+
+    def _first_obs(self, entropy: _Array, n: int, top: int) -> _Array:
+        """Reset observations the kernel cannot compute itself (Acrobot), else none."""
+        if self.env_code != ACROBOT:
+            return np.zeros((0, N_OBS[self.env_code]))
+        seeds = episode_stream(entropy, n, np.uint64(top))
+        return first_observations(self.env_code, reset_states(self.env_code, seeds))
+
+    def fitness(self, tree: Tree | None, seed: int | np.random.SeedSequence,
+                table: ActionTable | None = None) -> float:
+        """Algorithm 3's score of a tree, or ``INVALID_FITNESS`` if the genotype gave none."""
+        return INVALID_FITNESS if tree is None else self.train(tree, seed, table).fitness
+
+    def _parameters(self) -> tuple[_Array, _Array]:
+        """The kernel's integer and float settings (see ``train_episodes``)."""
+        p, es = self.qparams, self.early_stopping
+        auto = p.learning_rate == "auto"
+        ints = [p.decay_per == "step", auto, p.visit_offset, p.always_bootstrap,
+                p.ties == "random", es.delta if es is not None else 0]
+        floats = [p.epsilon, p.epsilon_decay, p.q_low, p.q_high,
+                  0.0 if auto else float(p.learning_rate), p.discount]
+        return np.array(ints, dtype=np.int64), np.array(floats, dtype=np.float64)
+
+    def train(self, tree: Tree, seed: int | np.random.SeedSequence,
+              table: ActionTable | None = None) -> TrainResult:
+        """Run the training episodes with Q-learning on; the gymnasium path's numbers."""
+        n_actions, pushes, costs = self._decoding(table)
+        forced = np.array(fixed_actions(tree, n_actions, -1, self._slots), dtype=np.int64)
+        q = np.empty((forced.size, n_actions))
+        visits = np.zeros(q.shape, dtype=np.int64)
+        returns = np.empty(self.n_episodes)
+        train_entropy = branch_entropy(seed, BRANCHES["train"])
+        first = self._first_obs(train_entropy, self.n_episodes, 0)
+        done, steps, stopped = train_episodes(
+            self.env_code, self.max_steps, self.n_episodes, train_entropy,
+            branch_entropy(seed, BRANCHES["q"]), first, *self._flat(tree), *self._scaling,
+            q, visits, forced, *self._params, pushes, costs, returns)
+        ran = returns[:done].tolist()
+        es = self.early_stopping
+        window = ran[-es.delta:] if es is not None and es.score == "window" else ran
+        return TrainResult(
+            fitness=statistics.fmean(window), returns=tuple(ran),
+            q=tuple(tuple(row) for row in q.tolist()),
+            visits=tuple(tuple(row) for row in visits.tolist()), steps=steps,
+            stopped_early=stopped)
+
+    def evaluate(self, tree: Tree, leaf_actions: Mapping[int, int] | None, episodes: int,
+                 seed: int | np.random.SeedSequence, noise_sigma: float = 0.0,
+                 table: ActionTable | None = None) -> TestResult:
+        """Greedy test episodes, learning off (noisy ones on the gymnasium path)."""
+        if episodes < 1 or not noise_sigma >= 0.0:
+            raise ConfigError("test", f"need episodes >= 1 and noise_sigma >= 0, got "
+                                      f"{episodes}, {noise_sigma}")
+        if noise_sigma > 0.0:
+            if self._gymnasium is None:
+                self._gymnasium = Evaluator(self.task, self.qparams, 1, None, self.features)
+            return self._gymnasium.evaluate(tree, leaf_actions, episodes, seed, noise_sigma,
+                                            table)
+        n_actions, pushes, costs = self._decoding(table)
+        resolved = resolve_leaves(tree, leaf_actions, slots=self._slots)
+        actions = np.array(fixed_actions(resolved, n_actions, 0, self._slots), dtype=np.int64)
+        counts = np.zeros(actions.size, dtype=np.int64)
+        entropy = branch_entropy(seed, BRANCHES["test"])
+        first = self._first_obs(entropy, episodes, 1 << 63)
+        out = np.empty(episodes)
+        steps = greedy_episodes(self.env_code, self.max_steps, entropy, first,
+                                *self._flat(tree), *self._scaling, actions, pushes, costs,
+                                counts, out)
+        visits = {leaf.id: int(counts[leaf.id]) for leaf in leaves(tree)}
+        return summarise_test(out.tolist(), steps, self.task.solve_threshold, visits)
+
+
+def warm_up() -> float:
+    """Compile (or load from numba's cache) both kernels now; returns the seconds it took.
+
+    Every task and tree shares the kernels' argument types, so one tiny CartPole training
+    and test covers them all. Called in the parent before worker processes fork, so the
+    workers inherit compiled code instead of each compiling it.
+    """
+    started = time.perf_counter()
+    tree = Leaf(0, Learned())
+    with NativeEvaluator(get_task("CartPole-v1"), QParams(), 1) as evaluator:
+        evaluator.train(tree, 0)
+        evaluator.evaluate(tree, {0: 0}, 1, 0)
+    return time.perf_counter() - started

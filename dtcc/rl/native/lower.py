@@ -1,0 +1,116 @@
+"""An IR tree as flat arrays a numba kernel walks: a branch table plus a little bytecode.
+
+Compiling each evolved tree with numba would cost a tenth of a second per tree, more than
+its whole evaluation, so trees are *lowered* instead: one row per split (``then`` and
+``other`` children, ``~id`` for a leaf) and, per test, a post-order instruction list over
+the inputs and constants. A test of the form ``x[i] <op> c`` (every orthogonal grammar's)
+skips the bytecode. The stack machine evaluates exactly the IR's expression tree, operand
+by operand, so every double is the one the Python closure and the emitted code compute.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Final
+
+import numpy as np
+
+from dtcc.ir.nodes import BinOp, Call, Compare, Const, Expr, Leaf, Neg, Tree, Var
+from dtcc.ir.walk import splits
+
+__all__ = ["CMP_CODES", "OPCODES", "FlatTree", "lower"]
+
+OPCODES: Final = {"var": 0, "const": 1, "+": 2, "-": 3, "*": 4, "/": 5, "neg": 6, "abs": 7,
+                  "min": 8, "max": 9}
+CMP_CODES: Final = {"<": 0, "<=": 1, ">": 2, ">=": 3, "==": 4, "!=": 5}
+SIMPLE: Final = 1
+"""Row kind of a ``x[i] <op> c`` test; 0 runs the row's bytecode."""
+# Columns of FlatTree.nodes.
+KIND, VAR, CMP, START, END, THEN, OTHER = range(7)
+
+
+@dataclass(frozen=True)
+class FlatTree:
+    """A lowered tree, row 0 being the root split (``dtcc.ir.walk.splits`` is pre-order).
+
+    ``root`` is 0, or ``~id`` when the whole tree is one leaf.
+    """
+
+    root: int
+    nodes: np.ndarray[Any, Any]
+    """int64 (splits, 7): kind, var, comparison, code start, code end, then, other."""
+    values: np.ndarray[Any, Any]
+    """float64 (splits,): the constant of a simple test."""
+    code: np.ndarray[Any, Any]
+    """int64 (instructions, 2): opcode and argument (input index or constant index)."""
+    consts: np.ndarray[Any, Any]
+    """float64 constants of the bytecode."""
+    stack: int
+    """The deepest operand stack any test needs."""
+
+
+class _Assembler:
+    def __init__(self) -> None:
+        self.code: list[tuple[int, int]] = []
+        self.consts: list[float] = []
+
+    def expr(self, node: Expr) -> int:
+        """Append the post-order code of ``node``; returns the stack depth it needs."""
+        match node:
+            case Var(index=index):
+                self.code.append((OPCODES["var"], index))
+                return 1
+            case Const(value=value):
+                self.consts.append(float(value))
+                self.code.append((OPCODES["const"], len(self.consts) - 1))
+                return 1
+            case Neg(operand=operand):
+                need = self.expr(operand)
+                self.code.append((OPCODES["neg"], 0))
+                return need
+            case Call(fn=fn, args=args):
+                return self._apply(fn, args)
+            case BinOp(op=op, left=left, right=right):
+                return self._apply(op, (left, right))
+            case _:
+                raise TypeError(f"not an expression node: {type(node).__name__}")
+
+    def _apply(self, op: str, args: tuple[Expr, ...]) -> int:
+        need = max(self.expr(arg) + i for i, arg in enumerate(args))
+        self.code.append((OPCODES[op], 0))
+        return need
+
+
+def _row(test: Compare, assembler: _Assembler) -> tuple[list[int], float, int]:
+    """A split's row (children filled in later), its simple constant and its stack need."""
+    cmp = CMP_CODES[test.op]
+    if isinstance(test.left, Var) and isinstance(test.right, Const):
+        return [SIMPLE, test.left.index, cmp, 0, 0, 0, 0], float(test.right.value), 0
+    start = len(assembler.code)
+    need = max(assembler.expr(test.left), assembler.expr(test.right) + 1)
+    return [0, 0, cmp, start, len(assembler.code), 0, 0], 0.0, need
+
+
+def lower(tree: Tree) -> FlatTree:
+    """The flat form of a tree (leaf ids are kept: they index the Q-table rows)."""
+    if isinstance(tree, Leaf):
+        return FlatTree(~tree.id, np.zeros((0, 7), np.int64), np.zeros(0), np.zeros((0, 2),
+                        np.int64), np.zeros(0), 1)
+    nodes = splits(tree)
+    index = {id(node): i for i, node in enumerate(nodes)}
+    assembler = _Assembler()
+    rows, values, stack = [], [], 2
+
+    def ref(child: Tree) -> int:
+        return ~child.id if isinstance(child, Leaf) else index[id(child)]
+
+    for node in nodes:
+        row, value, need = _row(node.test, assembler)
+        row[THEN], row[OTHER] = ref(node.then), ref(node.other)
+        rows.append(row)
+        values.append(value)
+        stack = max(stack, need)
+    code = np.array(assembler.code, dtype=np.int64).reshape(-1, 2)
+    return FlatTree(0, np.array(rows, dtype=np.int64), np.array(values, dtype=np.float64),
+                    code, np.array(assembler.consts, dtype=np.float64), stack)
+

@@ -1,6 +1,8 @@
 """Policy DSL text (a phenotype) to the frozen IR, with errors that point into the text.
 
-Evolution parses thousands of phenotypes, so the Lark parser is built once per process,
+Valid phenotypes are read first by ``dtcc.ir.fastparse`` (same IR, about thirty times
+faster); whatever it does not accept comes here. Evolution parses thousands of phenotypes,
+so the Lark parser is built once per process,
 LALR(1), with the IR-building Transformer applied inline at each reduction: no parse tree is
 materialised, and a 300-deep nest of ``if``s never recurses in Python (the LALR stack is a
 list). The text is only ever tokenised, never ``exec``'d or ``eval``'d.
@@ -24,6 +26,7 @@ from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from dtcc.errors import IRError
+from dtcc.ir.fastparse import fast_parse
 from dtcc.ir.limits import check_depth, check_expr_depth
 from dtcc.ir.nodes import (
     Action,
@@ -268,7 +271,8 @@ def parse(text: str, task: Signature | None = None) -> Tree:
         IRError: ``line:column: what near "…^…"`` for text that does not parse or does not
             fit the task; ``DepthError`` for a tree deeper than ``dtcc.ir.limits`` allows.
     """
-    tree = _run(text, task, "policy")
+    fast = fast_parse(text, task)
+    tree = fast if fast is not None else _run(text, task, "policy")
     if not isinstance(tree, Leaf | Split):  # the grammar's start rule only yields trees
         raise IRError(f"not a tree: {type(tree).__name__}")
     check_depth(tree)

@@ -185,7 +185,7 @@ class _Reader:
             if op != "+" and op != "-":
                 return total
             self.at += 1
-            total = BinOp(op, total, self.product())
+            total = BinOp(op, total, self.product())  # type: ignore[arg-type]
 
     def product(self) -> Expr:
         total = self.unary()
@@ -194,7 +194,7 @@ class _Reader:
             if op != "*" and op != "/":
                 return total
             self.at += 1
-            total = BinOp(op, total, self.unary())
+            total = BinOp(op, total, self.unary())  # type: ignore[arg-type]
 
     def unary(self) -> Expr:
         kind = self.kinds[self.at]

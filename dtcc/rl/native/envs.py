@@ -19,7 +19,10 @@ import math
 from typing import Any
 
 import numpy as np
-from numba import njit
+from llvmlite import ir
+from numba import njit, types
+from numba.core import cgutils
+from numba.extending import intrinsic
 
 from dtcc.rl.native.rng import next_double, seed_integer
 from dtcc.rl.native.tasks import ACROBOT, CARTPOLE, MOUNTAINCAR, N_OBS
@@ -48,6 +51,25 @@ _TWO_PI = np.pi - (-np.pi)
 def push_cost(push: float) -> float:
     """MountainCarContinuous' action cost, ``math.pow(a, 2) * 0.1`` exactly as gymnasium."""
     return math.pow(push, 2) * 0.1
+
+
+@intrinsic
+def libm_pow(typingctx: Any, x: Any, y: Any) -> Any:
+    """libm's ``pow``, called as is: numpy's ``x ** 2`` and Python's ``math.pow`` use it.
+
+    LLVM rewrites ``pow(x, 2.0)`` as ``x * x``, assuming ``pow`` rounds correctly; glibc's
+    does not always (about 1 square in 1 000 differs in the last bit). The exponent passes
+    through an empty inline-assembly statement, which LLVM cannot see through, so the
+    call stays a call to libm.
+    """
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        double = ir.DoubleType()
+        fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(
+            double, [double, double]), "pow")
+        opaque = ir.InlineAsm(ir.FunctionType(double, [double]), "", "=x,0")
+        return builder.call(fn, [args[0], builder.call(opaque, [args[1]])])
+
+    return types.float64(types.float64, types.float64), codegen
 
 
 @njit(cache=True, inline="always")
@@ -211,14 +233,17 @@ def _mountaincar_continuous(state: Any, push: float, cost: float, obs: Any
 @njit(cache=True, inline="always")
 def _acrobot_derivs(t1: float, t2: float, d1_: float, d2_: float, a: float
                     ) -> tuple[float, float, float, float]:
-    """``AcrobotEnv._dsdt`` (book dynamics, unit masses and lengths, g = 9.8)."""
+    """``AcrobotEnv._dsdt`` (book dynamics, unit masses and lengths, g = 9.8).
+
+    Its ``dtheta ** 2`` and ``d2 ** 2`` are numpy float64 powers, which call libm's ``pow``.
+    """
     d1 = 1.0 * 0.25 + 1.0 * (1.0 + 0.25 + 1.0 * math.cos(t2)) + 1.0 + 1.0
     d2 = 1.0 * (0.25 + 0.5 * math.cos(t2)) + 1.0
     phi2 = 0.5 * 9.8 * math.cos(t1 + t2 - _PI / 2.0)
-    phi1 = (-0.5 * (d2_ * d2_) * math.sin(t2) - 1.0 * d2_ * d1_ * math.sin(t2)
+    phi1 = (-0.5 * libm_pow(d2_, 2.0) * math.sin(t2) - 1.0 * d2_ * d1_ * math.sin(t2)
             + 1.5 * 9.8 * math.cos(t1 - _PI / 2) + phi2)
-    dd2 = (a + d2 / d1 * phi1 - 0.5 * (d1_ * d1_) * math.sin(t2) - phi2) / (
-        1.0 * 0.25 + 1.0 - (d2 * d2) / d1)
+    dd2 = (a + d2 / d1 * phi1 - 0.5 * libm_pow(d1_, 2.0) * math.sin(t2) - phi2) / (
+        1.0 * 0.25 + 1.0 - libm_pow(d2, 2.0) / d1)
     dd1 = -(d2 * dd2 + phi1) / d1
     return d1_, d2_, dd1, dd2
 

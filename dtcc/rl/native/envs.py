@@ -55,7 +55,7 @@ def push_cost(push: float) -> float:
 
 @intrinsic
 def libm_pow(typingctx: Any, x: Any, y: Any) -> Any:
-    """libm's ``pow``, called as is: numpy's ``x ** 2`` and Python's ``math.pow`` use it.
+    """The C library's ``pow``, called as is: numpy's ``x ** 2`` and ``math.pow`` use it.
 
     LLVM rewrites ``pow(x, 2.0)`` as ``x * x``, assuming ``pow`` rounds correctly; glibc's
     does not always (about 1 square in 1 000 differs in the last bit). The exponent passes

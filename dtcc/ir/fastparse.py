@@ -43,10 +43,9 @@ from dtcc.ir.typecheck import output_problem, variable_problem
 __all__ = ["fast_parse"]
 
 _TOKEN: Final = re.compile(
-    r"[ \t\f\r\n]*(?:(?P<num>(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)|(?P<word>[A-Za-z_]\w*)"
-    r"|(?P<op><=|>=|==|!=|[-+*/<>(),\[\]]))", re.ASCII)
-_TRAILING: Final = re.compile(r"[ \t\f\r\n]*")
-_NUM, _NAME = "#", "$"  # kinds of number and name tokens (no operator is spelled so)
+    r"[ \t\f\r\n]*(?:((?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)|([A-Za-z_]\w*)"
+    r"|(-(?=\d|\.\d))|(<=|>=|==|!=|[-+*/<>(),\[\]]))", re.ASCII)
+_NUM, _NAME, _SIGN = "#", "$", "-#"  # number, name, '-' touching a number: no operator's spelling
 _KEYWORDS: Final = frozenset({"if", "then", "else", "leaf", "action", "slot", "value", "lt",
                               "gt", "le", "ge", "eq", "ne", "abs", "min", "max", "dot"})
 _COMPARISONS: Final = frozenset({"<", "<=", ">", ">=", "==", "!="})
@@ -59,38 +58,32 @@ class _Reject(Exception):
     """Not accepted here: let the Lark parser decide (and explain)."""
 
 
-def _tokens(text: str) -> tuple[list[str], list[str], list[int], list[int]] | None:
-    """Kinds, texts, starts and ends of the tokens, or None at a character no token takes.
+def _tokens(text: str) -> tuple[list[str], list[str]] | None:
+    """Kinds and texts of the tokens, or None if a character fits no token.
 
-    Unsigned numbers only: the parser joins a ``-`` to the number right after it (no space
-    between) where an operand starts, as the contextual lexer does.
+    Numbers are unsigned; a ``-`` touching the number after it is its own kind, read as
+    that number's sign where an operand starts and as a minus elsewhere (the contextual
+    lexer's rule).
     """
-    kinds, values, starts, ends = [], [], [], []
-    pos = 0
-    for found in _TOKEN.finditer(text):
-        if found.start() != pos:
-            return None
-        pos = found.end()
-        kind = found.lastgroup
-        value = found.group(kind)  # type: ignore[arg-type]
-        if kind == "num":
+    if _TOKEN.sub("", text).strip(" \t\f\r\n"):
+        return None  # something no token matches (findall below would skip it)
+    kinds, values = [], []
+    for number, word, sign, op in _TOKEN.findall(text):
+        if number:
             kinds.append(_NUM)
-        elif kind == "word":
-            kinds.append(value if value in _KEYWORDS else _NAME)
+            values.append(number)
+        elif word:
+            kinds.append(word if word in _KEYWORDS else _NAME)
+            values.append(word)
         else:
-            kinds.append(value)
-        values.append(value)
-        starts.append(found.start(kind))  # type: ignore[arg-type]
-        ends.append(pos)
-    if _TRAILING.match(text, pos).end() != len(text):  # type: ignore[union-attr]
-        return None
-    return kinds, values, starts, ends
+            kinds.append(_SIGN if sign else op)
+            values.append(sign or op)
+    return kinds, values
 
 
 class _Reader:
-    def __init__(self, tokens: tuple[list[str], list[str], list[int], list[int]],
-                 task: Signature | None) -> None:
-        self.kinds, self.values, self.starts, self.ends = tokens
+    def __init__(self, tokens: tuple[list[str], list[str]], task: Signature | None) -> None:
+        self.kinds, self.values = tokens
         self.kinds.append("")  # end of input
         self.at, self.task = 0, task
         self.names = {n: i for i, n in enumerate(task.input_names)} if task else {}
@@ -98,16 +91,16 @@ class _Reader:
 
     # --- tokens ----------------------------------------------------------------------------
     def _char(self, kind: str) -> bool:
-        """Consume the next token if it is of ``kind``."""
-        if self.kinds[self.at] == kind:
+        """Consume the next token if it is of ``kind`` (a touching sign is a minus here)."""
+        found = self.kinds[self.at]
+        if found == kind or (kind == "-" and found == _SIGN):
             self.at += 1
             return True
         return False
 
     def _expect(self, kind: str) -> None:
-        if self.kinds[self.at] != kind:
+        if not self._char(kind):
             raise _Reject
-        self.at += 1
 
     def _take(self) -> tuple[str, str]:
         """The next token's kind and text, consumed."""
@@ -116,13 +109,12 @@ class _Reader:
         return self.kinds[at], self.values[at]
 
     def _number(self, signed: bool) -> str:
-        """A NUMBER token's text (with a ``-`` joined to it where ``signed``)."""
+        """A NUMBER token's text (with its touching ``-`` where ``signed``)."""
         at, kinds = self.at, self.kinds
         if kinds[at] == _NUM:
             self.at += 1
             return self.values[at]
-        if signed and kinds[at] == "-" and kinds[at + 1] == _NUM and \
-                self.ends[at] == self.starts[at + 1]:
+        if signed and kinds[at] == _SIGN:
             self.at += 2
             return "-" + self.values[at + 1]
         raise _Reject
@@ -182,7 +174,9 @@ class _Reader:
         total = self.product()
         while True:
             op = self.kinds[self.at]
-            if op != "+" and op != "-":
+            if op == _SIGN:
+                op = "-"
+            elif op != "+" and op != "-":
                 return total
             self.at += 1
             total = BinOp(op, total, self.product())  # type: ignore[arg-type]
@@ -198,8 +192,7 @@ class _Reader:
 
     def unary(self) -> Expr:
         kind = self.kinds[self.at]
-        if kind == _NUM or (kind == "-" and self.kinds[self.at + 1] == _NUM and
-                            self.ends[self.at] == self.starts[self.at + 1]):
+        if kind == _NUM or kind == _SIGN:
             return Const(_finite(self._number(signed=True)))  # "-0.5" is one constant here
         if kind == "-":
             self.at += 1

@@ -75,7 +75,7 @@ class NativeEvaluator:
         self._slots = task.output_kind == "continuous"
         self._scaling = self._scaling_arrays(features)
         self._params = self._parameters()
-        self._trees: OrderedDict[Tree, tuple[_Array, ...]] = OrderedDict()
+        self._trees: OrderedDict[int, tuple[Tree, tuple[_Array, ...]]] = OrderedDict()
         self._gymnasium: Evaluator | None = None
 
     def _scaling_arrays(self, features: Features | None) -> tuple[_Array, _Array]:
@@ -100,15 +100,21 @@ class NativeEvaluator:
             self._gymnasium.close()
 
     def _flat(self, tree: Tree) -> tuple[_Array, ...]:
-        """The lowered tree as the kernels' arguments, cached (populations repeat trees)."""
-        flat = self._trees.get(tree)
-        if flat is None:
-            low = lower(tree)
-            flat = (low.nodes, low.values, low.code, low.consts,
-                    np.array([low.root, low.stack], dtype=np.int64))
-            self._trees[tree] = flat
-            if len(self._trees) > _CACHE_SIZE:
-                self._trees.popitem(last=False)
+        """The lowered tree as the kernels' arguments, cached (populations repeat trees).
+
+        Keyed by identity, not by value: hashing a large frozen tree costs more than its
+        evaluation, and a worker's parse cache hands out the same object for the same
+        phenotype. The entry holds the tree, so its id cannot be reused while cached.
+        """
+        entry = self._trees.get(id(tree))
+        if entry is not None and entry[0] is tree:
+            return entry[1]
+        low = lower(tree)
+        flat = (low.nodes, low.values, low.code, low.consts,
+                np.array([low.root, low.stack], dtype=np.int64))
+        self._trees[id(tree)] = (tree, flat)
+        if len(self._trees) > _CACHE_SIZE:
+            self._trees.popitem(last=False)
         return flat
 
     def _decoding(self, table: ActionTable | None) -> tuple[int, _Array, _Array]:

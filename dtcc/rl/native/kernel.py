@@ -78,8 +78,15 @@ def leaf_of(root: int, nodes: Any, values: Any, code: Any, consts: Any, x: Any,
     """The id of the leaf the tree sends input ``x`` to."""
     node = root
     while node >= 0:
-        if nodes[node, 0] == 1:
+        kind = nodes[node, 0]
+        if kind == 1:
             a, b = x[nodes[node, 1]], values[node]
+        elif kind == 2:  # dot([w...]) <op> c, folded left as dtcc.ir.parse.lower_dot
+            start = nodes[node, 3]
+            a = consts[start] * x[0]
+            for i in range(1, nodes[node, 4] - start):
+                a = a + consts[start + i] * x[i]
+            b = values[node]
         else:
             _run_code(code, consts, nodes[node, 3], nodes[node, 4], x, stack)
             a, b = stack[0], stack[1]

@@ -25,6 +25,8 @@ OPCODES: Final = {"var": 0, "const": 1, "+": 2, "-": 3, "*": 4, "/": 5, "neg": 6
 CMP_CODES: Final = {"<": 0, "<=": 1, ">": 2, ">=": 3, "==": 4, "!=": 5}
 SIMPLE: Final = 1
 """Row kind of a ``x[i] <op> c`` test; 0 runs the row's bytecode."""
+LINEAR: Final = 2
+"""Row kind of a lowered ``dot([w0, …]) <op> c`` test: weights ``consts[start:end]``."""
 # Columns of FlatTree.nodes.
 KIND, VAR, CMP, START, END, THEN, OTHER = range(7)
 
@@ -81,11 +83,51 @@ class _Assembler:
         return need
 
 
+def dot_weights(expr: Expr) -> list[float] | None:
+    """The weights of ``dtcc.ir.parse.lower_dot``'s left fold ``((w0*x0 + w1*x1) + …)``.
+
+    The kernel evaluates such a sum in the same order (``s = w0*x0``, then ``s + wi*xi``),
+    so the doubles are the bytecode's; any other shape returns None.
+    """
+    weights: list[float] = []
+    node = expr
+    while isinstance(node, BinOp) and node.op == "+":
+        term = node.right
+        if not (isinstance(term, BinOp) and term.op == "*" and isinstance(term.left, Const)
+                and isinstance(term.right, Var)):
+            return None
+        weights.append(float(term.left.value))
+        node = node.left
+    if not (isinstance(node, BinOp) and node.op == "*" and isinstance(node.left, Const)
+            and isinstance(node.right, Var) and node.right.index == 0):
+        return None
+    weights.append(float(node.left.value))
+    weights.reverse()
+    return weights if _in_order(expr, len(weights)) else None
+
+
+def _in_order(expr: Expr, n: int) -> bool:
+    """Whether the fold's terms read ``x[0] … x[n-1]`` in order."""
+    node, index = expr, n - 1
+    while isinstance(node, BinOp) and node.op == "+":
+        term = node.right
+        if not isinstance(term, BinOp) or term.right != Var(index):
+            return False
+        node, index = node.left, index - 1
+    return index == 0
+
+
 def _row(test: Compare, assembler: _Assembler) -> tuple[list[int], float, int]:
     """A split's row (children filled in later), its simple constant and its stack need."""
     cmp = CMP_CODES[test.op]
     if isinstance(test.left, Var) and isinstance(test.right, Const):
         return [SIMPLE, test.left.index, cmp, 0, 0, 0, 0], float(test.right.value), 0
+    weights = dot_weights(test.left) if isinstance(test.right, Const) else None
+    if weights is not None:
+        start = len(assembler.consts)
+        assembler.consts.extend(weights)
+        row = [LINEAR, 0, cmp, start, len(assembler.consts), 0, 0]
+        return row, float(test.right.value), 0  # type: ignore[union-attr]
     start = len(assembler.code)
     need = max(assembler.expr(test.left), assembler.expr(test.right) + 1)
     return [0, 0, cmp, start, len(assembler.code), 0, 0], 0.0, need

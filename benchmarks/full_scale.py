@@ -28,10 +28,10 @@ from continuous_runs import TABLE_4_3
 from quick_runs import TABLE_3_7
 from results_io import add_write_flag, command, dtcc_evolve, provenance, read_run, save
 
-# Longest first, so that with --jobs the slow tables start at once.
-CONFIGS = [Path("examples/mountaincar_oblique.toml"), Path("examples/mountaincar_orthogonal.toml"),
-           Path("examples/mountaincar_continuous.toml"), Path("examples/cartpole_oblique.toml"),
-           Path("examples/cartpole_orthogonal.toml")]
+CONFIGS = [Path("examples/cartpole_orthogonal.toml"), Path("examples/cartpole_oblique.toml"),
+           Path("examples/mountaincar_continuous.toml"),
+           Path("examples/mountaincar_orthogonal.toml"),
+           Path("examples/mountaincar_oblique.toml")]
 ROOT = Path("runs/full_scale")
 
 
@@ -80,11 +80,9 @@ def main() -> None:
     parser.add_argument("--jobs", type=int, default=1, help="seeds run at once")
     add_write_flag(parser)
     args = parser.parse_args()
-    work = [(config, seed) for config in args.configs for seed in args.seeds]
-    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        done = list(pool.map(lambda job: run_seed(*job), work))
-    for config in args.configs:
-        rows = [row for (c, _), row in zip(work, done, strict=True) if c == config]
+    for config in args.configs:  # one table at a time, each saved as soon as it is complete
+        with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+            rows = list(pool.map(lambda seed: run_seed(config, seed), args.seeds))
         summary = summarise(config, rows)
         save(f"full_{config.stem}.json", summary, args.write)
         test = summary["test_mean_over_seeds"]

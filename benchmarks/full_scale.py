@@ -82,7 +82,7 @@ def main() -> None:
     args = parser.parse_args()
     for config in args.configs:  # one table at a time, each saved as soon as it is complete
         with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-            rows = list(pool.map(lambda seed: run_seed(config, seed), args.seeds))
+            rows = list(pool.map(run_seed, [config] * len(args.seeds), args.seeds))
         summary = summarise(config, rows)
         save(f"full_{config.stem}.json", summary, args.write)
         test = summary["test_mean_over_seeds"]

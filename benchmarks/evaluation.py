@@ -1,4 +1,4 @@
-"""µs per environment step of fitness evaluation on CartPole-v1: bare env, dtcc, thesis-style.
+"""µs per environment step of fitness evaluation: bare env, dtcc, thesis-style; native, C.
 
 (a) bare: gymnasium stepping alone. It replays, from a pre-drawn array, the very actions
     (b) took, episode by episode with the same reset seeds, so (a) and (b) do identical
@@ -18,8 +18,16 @@ of ``tests/data/quick_cartpole.policy.json`` with learned leaves, seeded so that
 episodes in 10 last the full 500 steps). Measurements are interleaved per repeat and the medians
 reported, in process CPU time by default (other jobs on a shared machine inflate wall time
 unevenly; ``--clock wall`` for perf_counter). Last lines, one per tree:
-``<tree>: overhead=<b/a> speedup_vs_thesis=<c/b>``. Results: ``evaluation.json`` under
-``runs/benchmarks/results/`` (the tracked ``benchmarks/results/`` with ``--write``).
+``<tree>: overhead=<b/a> speedup_vs_thesis=<c/b>``.
+
+Then the backends, on CartPole-v1 and MountainCar-v0 at an early and a late tree: (b) the
+gymnasium backend, (d) the native backend (``NativeEvaluator.train``: numba kernels) and
+(e) a plain C loop (``benchmarks/c_reference.py``, gcc -O2: the same seeding, dynamics,
+tree and Q-learning). All three must return the same returns and Q-values (asserted), so
+they walk identical trajectories. Last line, over the four (task, tree) cases, the worst of
+each ratio: ``native_speedup=<min gym/native> vs_c=<max native/c>``. Results:
+``evaluation.json`` under ``runs/benchmarks/results/`` (the tracked ``benchmarks/results/``
+with ``--write``).
 """
 
 from __future__ import annotations
@@ -32,11 +40,16 @@ from typing import Any
 
 import gymnasium
 import numpy as np
+from c_reference import CReference
 from results_io import add_write_flag, save
 
 from dtcc.ir.nodes import Compare, Const, Leaf, Learned, Split, Tree, Var
 from dtcc.ir.walk import leaves, number_leaves
 from dtcc.rl import Evaluator, QParams, clear_cache, episode_seeds
+from dtcc.rl.episodes import BRANCHES
+from dtcc.rl.native.evaluator import NativeEvaluator, warm_up
+from dtcc.rl.native.rng import branch_entropy
+from dtcc.rl.native.tasks import ENV_CODES
 from dtcc.tasks import TaskSpec, get_task
 
 CLOCK = time.process_time  # CPU time of this process: robust when other jobs share the cores
@@ -241,6 +254,60 @@ def measure(task: TaskSpec, tree: Tree, seed: int, episodes: int,
             "us_per_step_samples": samples}
 
 
+def mountaincar_trees() -> dict[str, Tree]:
+    """``early``: a tree that never reaches the flag (200-step episodes); ``late``: the
+    velocity-sign split that solves the task once its two leaves learn to push with v."""
+    early = _if(1, "<", 0.0, _if(0, ">", -0.9, _leaf(), _leaf()), _leaf())
+    return {"early": number_leaves(early),
+            "late": number_leaves(_if(1, "<", 0.0, _leaf(), _leaf()))}
+
+
+def _same_run(native: Any, cref: CReference, gym: Any, task: TaskSpec, tree: Tree,
+              seed: int, episodes: int) -> int:
+    """Assert the three loops agree on returns and Q-values; the steps of one run."""
+    want = gym.train(tree, seed)
+    got = native.train(tree, seed)
+    steps, returns, q = _c_train(cref, task, seed, episodes)
+    assert got == want, "native and gymnasium backends differ"
+    assert returns.tolist() == list(want.returns) and q.tolist() == [list(r) for r in want.q]
+    assert steps == want.steps
+    return steps
+
+
+def _c_train(cref: CReference, task: TaskSpec, seed: int, episodes: int) -> Any:
+    return cref.train(ENV_CODES[task.id], episodes, int(task.max_episode_steps or 0),
+                      branch_entropy(seed, BRANCHES["train"]),
+                      branch_entropy(seed, BRANCHES["q"]), task.n_actions, PARAMS.epsilon,
+                      float(PARAMS.learning_rate), PARAMS.discount)
+
+
+def backends(task: TaskSpec, tree: Tree, seed: int, episodes: int,
+             repeats: int) -> dict[str, Any]:
+    """Interleaved repeats of the gymnasium backend, the native backend and the C loop."""
+    gym = Evaluator(task, PARAMS, n_episodes=episodes)
+    native = NativeEvaluator(task, PARAMS, n_episodes=episodes)
+    cref = CReference(tree, len(leaves(tree)), 12 * 2 * 3.141592653589793 / 360)
+    steps = _same_run(native, cref, gym, task, tree, seed, episodes)
+
+    def timed(run: Callable[[], Any]) -> float:
+        start = CLOCK()
+        run()
+        return (CLOCK() - start) / steps * 1e6
+
+    runs: dict[str, Callable[[], Any]] = {
+        "gymnasium": lambda: gym.train(tree, seed),
+        "native": lambda: native.train(tree, seed),
+        "c": lambda: _c_train(cref, task, seed, episodes)}
+    samples: dict[str, list[float]] = {name: [] for name in runs}
+    for _ in range(repeats):
+        for name, run in runs.items():
+            samples[name].append(timed(run))
+    us = {name: statistics.median(values) for name, values in samples.items()}
+    return {"seed": seed, "steps_per_repeat": steps, "steps_per_episode": steps / episodes,
+            "us_per_step_median": us, "native_speedup": us["gymnasium"] / us["native"],
+            "vs_c": us["native"] / us["c"], "us_per_step_samples": samples}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=50, help="episodes per repeat")
@@ -261,6 +328,13 @@ def main() -> None:
         "repeats": args.repeats, "clock": args.clock, "gymnasium": gymnasium.__version__}
     for name, (tree, seed) in trees.items():
         report[name] = measure(task, tree, seed, args.episodes, args.repeats)
+    report["native_warm_up_seconds"] = warm_up()
+    cases = {("CartPole-v1", name): pair for name, pair in trees.items()}
+    cases.update({("MountainCar-v0", name): (tree, args.seed)
+                  for name, tree in mountaincar_trees().items()})
+    report["backends"] = {f"{env} {name}": backends(get_task(env), tree, seed, args.episodes,
+                                                    args.repeats)
+                          for (env, name), (tree, seed) in cases.items()}
     save("evaluation.json", report, args.write)
     for name in trees:
         part = report[name]
@@ -271,6 +345,14 @@ def main() -> None:
         print(f"{name}: overhead={report[name]['overhead']:.2f} "
               f"speedup_vs_thesis={report[name]['speedup_vs_thesis']:.2f} "
               f"({report[name]['steps_per_episode']:.0f} steps/episode)")
+    for case, part in report["backends"].items():
+        us = part["us_per_step_median"]
+        print(f"{case:>20}: gymnasium {us['gymnasium']:7.3f}  native {us['native']:7.4f}  "
+              f"C {us['c']:7.4f} µs/step ({part['steps_per_episode']:.0f} steps/episode): "
+              f"native_speedup={part['native_speedup']:.0f} vs_c={part['vs_c']:.2f}")
+    parts = report["backends"].values()
+    print(f"native_speedup={min(p['native_speedup'] for p in parts):.0f} "
+          f"vs_c={max(p['vs_c'] for p in parts):.2f}")
 
 
 if __name__ == "__main__":

@@ -75,7 +75,8 @@ class NativeEvaluator:
         self._slots = task.output_kind == "continuous"
         self._scaling = self._scaling_arrays(features)
         self._params = self._parameters()
-        self._trees: OrderedDict[int, tuple[Tree, tuple[_Array, ...]]] = OrderedDict()
+        self._trees: OrderedDict[int, tuple[Tree, tuple[_Array, ...],
+                                            dict[tuple[int, int], _Array]]] = OrderedDict()
         self._gymnasium: Evaluator | None = None
 
     def _scaling_arrays(self, features: Features | None) -> tuple[_Array, _Array]:
@@ -99,23 +100,26 @@ class NativeEvaluator:
         if self._gymnasium is not None:
             self._gymnasium.close()
 
-    def _flat(self, tree: Tree) -> tuple[_Array, ...]:
-        """The lowered tree as the kernels' arguments, cached (populations repeat trees).
+    def _flat(self, tree: Tree, n_actions: int, learned: int) -> tuple[_Array, ...]:
+        """The lowered tree and its leaves' fixed actions as the kernels' arguments.
 
-        Keyed by identity, not by value: hashing a large frozen tree costs more than its
+        Cached by identity, not by value: hashing a large frozen tree costs more than its
         evaluation, and a worker's parse cache hands out the same object for the same
         phenotype. The entry holds the tree, so its id cannot be reused while cached.
         """
         entry = self._trees.get(id(tree))
-        if entry is not None and entry[0] is tree:
-            return entry[1]
-        low = lower(tree)
-        flat = (low.nodes, low.values, low.code, low.consts,
-                np.array([low.root, low.stack], dtype=np.int64))
-        self._trees[id(tree)] = (tree, flat)
-        if len(self._trees) > _CACHE_SIZE:
-            self._trees.popitem(last=False)
-        return flat
+        if entry is None or entry[0] is not tree:
+            low = lower(tree)
+            entry = self._trees[id(tree)] = (tree, (
+                low.nodes, low.values, low.code, low.consts,
+                np.array([low.root, low.stack], dtype=np.int64)), {})
+            if len(self._trees) > _CACHE_SIZE:
+                self._trees.popitem(last=False)
+        actions = entry[2].get((n_actions, learned))
+        if actions is None:
+            actions = entry[2][n_actions, learned] = np.array(
+                fixed_actions(tree, n_actions, learned, self._slots), dtype=np.int64)
+        return *entry[1], actions
 
     def _decoding(self, table: ActionTable | None) -> tuple[int, _Array, _Array]:
         """Choices per leaf, and a continuous task's push and action cost per slot.
@@ -159,7 +163,7 @@ class NativeEvaluator:
               table: ActionTable | None = None) -> TrainResult:
         """Run the training episodes with Q-learning on; the gymnasium path's numbers."""
         n_actions, pushes, costs = self._decoding(table)
-        forced = np.array(fixed_actions(tree, n_actions, -1, self._slots), dtype=np.int64)
+        *flat, forced = self._flat(tree, n_actions, -1)
         q = np.empty((forced.size, n_actions))
         visits = np.zeros(q.shape, dtype=np.int64)
         returns = np.empty(self.n_episodes)
@@ -167,7 +171,7 @@ class NativeEvaluator:
         first = self._first_obs(train_entropy, self.n_episodes, 0)
         done, steps, stopped = train_episodes(
             self.env_code, self.max_steps, self.n_episodes, train_entropy,
-            branch_entropy(seed, BRANCHES["q"]), first, *self._flat(tree), *self._scaling,
+            branch_entropy(seed, BRANCHES["q"]), first, *flat, *self._scaling,
             q, visits, forced, *self._params, pushes, costs, returns)
         ran = returns[:done].tolist()
         es = self.early_stopping
@@ -198,8 +202,8 @@ class NativeEvaluator:
         first = self._first_obs(entropy, episodes, 1 << 63)
         out = np.empty(episodes)
         steps = greedy_episodes(self.env_code, self.max_steps, entropy, first,
-                                *self._flat(tree), *self._scaling, actions, pushes, costs,
-                                counts, out)
+                                *self._flat(tree, n_actions, -1)[:-1], *self._scaling, actions,
+                                pushes, costs, counts, out)
         visits = {leaf.id: int(counts[leaf.id]) for leaf in leaves(tree)}
         return summarise_test(out.tolist(), steps, self.task.solve_threshold, visits)
 

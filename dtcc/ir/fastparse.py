@@ -84,7 +84,8 @@ def _tokens(text: str) -> tuple[list[str], list[str]] | None:
 class _Reader:
     def __init__(self, tokens: tuple[list[str], list[str]], task: Signature | None) -> None:
         self.kinds, self.values = tokens
-        self.kinds.append("")  # end of input
+        self.kinds += ["", ""]  # end of input (twice: a sign looks one token ahead)
+        self.values += ["", ""]
         self.at, self.task = 0, task
         self.names = {n: i for i, n in enumerate(task.input_names)} if task else {}
         self.next_leaf = 0
@@ -272,6 +273,6 @@ def fast_parse(text: str, task: Signature | None = None) -> Tree | None:
     reader = _Reader(tokens, task)
     try:
         tree = reader.tree()
-    except (_Reject, RecursionError):
+    except (_Reject, RecursionError, IndexError):
         return None
     return tree if reader.kinds[reader.at] == "" else None

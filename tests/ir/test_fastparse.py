@@ -100,3 +100,8 @@ def test_parse_takes_the_lark_path_for_parenthesised_conditions() -> None:
 def test_deep_nesting_falls_back_instead_of_overflowing() -> None:
     text = "if x[0] < 1 then " * 150 + "leaf" + " else leaf" * 150
     assert parse(text, None) == _run(text, None, "policy")
+
+
+@pytest.mark.parametrize("text", ["", "   ", "if", "-", "if x[0] < -", "leaf leaf", "(", "if x[0"])
+def test_truncated_text_is_declined_not_an_exception(text: str) -> None:
+    assert fast_parse(text, None) is None

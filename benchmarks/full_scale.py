@@ -17,7 +17,6 @@ mean ± std over seeds, solved share, M, wall time per run) is written as
 from __future__ import annotations
 
 import argparse
-import json
 import statistics
 import tomllib
 from concurrent.futures import ThreadPoolExecutor
@@ -36,15 +35,22 @@ ROOT = Path("runs/full_scale")
 
 
 def run_seed(config: Path, seed: int) -> dict[str, Any]:
-    """One finished run of ``config`` with ``seed`` (run now, or read if already done)."""
+    """One finished run of ``config`` with ``seed`` (run now, or read if already done).
+
+    ``seconds`` is the wall time of the ``dtcc evolve`` that finished it; for a run read
+    back from an earlier invocation it is the search time its log records.
+    """
     out = ROOT / config.stem / f"s{seed}"
-    marker = out / "wall_seconds.json"
-    if not marker.is_file():
+    generations = tomllib.loads(config.read_text())["run"]["generations"]
+    seconds, kind = None, "wall"
+    if not ((out / "log.csv").is_file() and
+            read_run(out)["generations_logged"] == generations + 1):
         resume = ["--resume"] if (out / "checkpoint.json").is_file() else []
-        seconds = dtcc_evolve(config, seed, out, "--workers", "1", *resume)
-        marker.write_text(json.dumps({"seconds": round(seconds, 1)}))
+        seconds = round(dtcc_evolve(config, seed, out, "--workers", "1", *resume), 1)
     row = read_run(out)
-    return {"seed": seed, "seconds": json.loads(marker.read_text())["seconds"], **row}
+    if seconds is None:
+        seconds, kind = row["search_seconds"], "search (read back)"
+    return {"seed": seed, "seconds": seconds, "seconds_kind": kind, **row}
 
 
 def _stats(rows: list[dict[str, Any]], key: str) -> tuple[float, float]:

@@ -39,7 +39,8 @@ def _with_backend(config: Path, backend: str, folder: Path) -> Path:
     cfg = replace(cfg, grammar=grammar, fitness=replace(cfg.fitness, backend=backend),
                   run=replace(cfg.run, workers=1))
     path = folder / f"{backend}.toml"
-    path.write_text(dump_toml(cfg))
+    with path.open("w", encoding="utf-8") as handle:  # a scratch config, not a result
+        handle.write(dump_toml(cfg))
     return path
 
 

@@ -12,9 +12,10 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 BENCHMARKS = ROOT / "benchmarks"
-# benchmarks/fidelity.py has another owner and its own rules; results_io.py is the helper.
+# benchmarks/fidelity.py has another owner and its own rules; results_io.py and
+# c_reference.py are helpers, not benchmarks.
 SCRIPTS = sorted(p.name for p in BENCHMARKS.glob("*.py")
-                 if p.name not in ("fidelity.py", "results_io.py"))
+                 if p.name not in ("fidelity.py", "results_io.py", "c_reference.py"))
 
 
 def _run(args: list[str], scratch: Path) -> subprocess.CompletedProcess[str]:

@@ -61,13 +61,14 @@ class Simplified:
 
 
 def proof_bounds(policy: Policy, task: TaskSpec) -> list[tuple[float, float]]:
-    """Sound bounds of the tree's inputs: the task's observation bounds after the features.
+    """Sound bounds of the tree's inputs: the task's enforced bounds after the features.
 
-    A ``minmax`` program's inputs carry the normalisation ranges, which are not sound (an
-    observation may leave them); the task's space bounds are, so they are mapped through
-    the same ``(x - low) / (high - low)`` and widened by one ulp against rounding.
+    Only ``TaskSpec.enforced`` is sound (the space's bounds are not: gymnasium does not
+    keep observations inside them). A ``minmax`` program maps them through the same
+    ``(x - low) / (high - low)`` the targets compute, which is monotone in ``x``, and widens
+    the result by one ulp.
     """
-    raw = [(spec.low, spec.high) for spec in task.inputs]
+    raw = list(task.enforced)
     if policy.program.features.kind != "minmax":
         return raw
     mapped = []

@@ -35,20 +35,20 @@ Contract:
 from __future__ import annotations
 
 import math
-from fractions import Fraction
 
+from collections.abc import Callable
+
+from dtcc.ir.interpret import test as evaluate_test
 from dtcc.ir.nodes import Action, BinOp, Call, Compare, Const, Expr, Leaf, Neg, Split, Tree, Var
 from dtcc.ir.semantics import apply_call, arith
-from dtcc.ir.walk import number_leaves
+from dtcc.ir.walk import expr_vars, number_leaves
 from dtcc.metrics import counts
-from dtcc.passes.linear import Linear, compare_form
+from dtcc.passes.floats import MAX_KEY, MIN_KEY, first_true, unkey
+from dtcc.passes.linear import compare_form
 
-__all__ = ["algebra", "canonical", "fold"]
+__all__ = ["algebra", "bare_threshold", "canonical", "fold"]
 
 _FLIP = {"<": ">", "<=": ">=", ">": "<", ">=": "<=", "==": "==", "!=": "!="}
-# Round the right-hand constant up for < and >=, down for <= and >, so that for every double
-# x the float test agrees with the exact one: x < q  <=>  x < ceil(q), x <= q <=> x <= floor(q).
-_ROUND_UP = {"<": True, ">=": True, "<=": False, ">": False}
 _PROBE = Leaf(0, Action(0))
 
 
@@ -122,63 +122,159 @@ def _fold_binop(op: str, left: Expr, right: Expr) -> Expr:
         return right
     if op == "-" and right == zero and not math.copysign(1.0, right.value) < 0:
         return left
+    match right:
+        case BinOp(op="*", left=Const(value=c), right=factor) if op == "+" and c < 0:
+            # IEEE defines a - b as a + (-b), and (-c)*y is -(c*y) bit for bit.
+            return BinOp("-", left, _fold_binop("*", Const(-c), factor))
     return BinOp(op, left, right)  # type: ignore[arg-type]
 
 
 def canonical(test: Compare) -> Compare | None:
-    """``Σ w_i·x_i op c`` for a linear condition with variables left; ``None`` otherwise."""
+    """A simpler test that decides exactly like ``test`` in floats; ``None`` if none is found.
+
+    A linear test first loses its zero-weight products (``0*x[3]``: exact for finite
+    inputs). A test left with one variable read once is monotone in it, so it becomes a bare
+    ``x[i] op t`` whose threshold is the float boundary found over every double.
+    """
     found = compare_form(test)
     if found is None or found[0].is_constant:
         return None
-    form, op = found
-    if len(form.coeffs) == 1:
-        ((index, weight),) = form.coeffs
-        op = op if weight > 0 else _FLIP[op]
-        form = form.scale(1 / weight)
-    threshold = _threshold(-form.const, op)
-    weights = [_double(w) for _, w in form.coeffs]
-    if threshold is None or not all(w != 0.0 and math.isfinite(w) for w in weights):
+    dropped = Compare(test.op, fold(_drop_zeros(test.left)), fold(_drop_zeros(test.right)))
+    if not any(True for side in (dropped.left, dropped.right) for _ in expr_vars(side)):
+        return None  # every variable cancelled: keep the test that still reads them
+    exact = bare_threshold(dropped)
+    if exact is not None:
+        return exact
+    return dropped if dropped != test else None
+
+
+def _drop_zeros(expr: Expr) -> Expr:
+    """``0*x[i]`` → ``0.0`` and ``e ± 0`` → ``e`` inside a linear test.
+
+    Over finite doubles ``0*x`` is ``±0`` and adding ``±0`` keeps a value up to the sign of
+    a zero; a linear test never divides by a variable, and comparisons do not see the sign
+    of zero, so the test decides the same on every finite input.
+    """
+    match expr:
+        case BinOp(op="*", left=Const(value=0.0), right=Var()) | BinOp(
+            op="*", left=Var(), right=Const(value=0.0)
+        ):
+            return Const(0.0)
+        case BinOp(op=op, left=left, right=right):
+            a, b = _drop_zeros(left), _drop_zeros(right)
+            if op in ("+", "-") and b == Const(0.0):
+                return a
+            if op == "+" and a == Const(0.0):
+                return b
+            if op == "-" and a == Const(0.0):
+                return Neg(b)
+            return BinOp(op, a, b)
+        case Neg(operand=operand):
+            return Neg(_drop_zeros(operand))
+        case _:
+            return expr
+
+
+def bare_threshold(test: Compare) -> Compare | None:
+    """``x[i] op t`` deciding exactly as ``test`` on every double, for a monotone test.
+
+    ``test`` qualifies when one side is a constant and the other reads one variable once
+    through ``+ - * /`` with constant operands and ``-``: rounding is monotone, so such an
+    expression is monotone in the variable and the set of doubles passing the test is a ray
+    (an interval for ``==``), whose ends a binary search over the doubles finds.
+    """
+    index = _monotone_var(test)
+    if index is None:
         return None
-    return Compare(op, _weighted_sum(form), Const(threshold))  # type: ignore[arg-type]
 
+    def passes(op: str, x: float) -> bool:
+        values = [0.0] * (index + 1)
+        values[index] = x
+        return evaluate_test(Compare(op, test.left, test.right), values)  # type: ignore[arg-type]
 
-def _double(value: Fraction) -> float:
-    """The nearest double, or NaN when the rational is out of range."""
-    try:
-        return float(value)
-    except OverflowError:
-        return math.nan
-
-
-def _threshold(value: Fraction, op: str) -> float | None:
-    """The double that makes the float test agree with the exact one (None if impossible)."""
-    try:
-        nearest = float(value)
-    except OverflowError:
+    if test.op in ("==", "!="):
+        candidate = _point(index, test.op, passes)
+    else:
+        candidate = _ray(index, test.op, passes)
+    if candidate is None:
         return None
-    exact = Fraction(nearest) == value
-    if op in ("==", "!=") and not exact:
+    for x in (math.inf, -math.inf, math.nan, 0.0, -0.0):
+        if passes(test.op, x) != evaluate_test(candidate, [0.0] * index + [x]):
+            return None
+    return candidate
+
+
+def _ray(index: int, op: str, passes: Callable[[str, float], bool]) -> Compare | None:
+    low, high = passes(op, unkey(MIN_KEY)), passes(op, unkey(MAX_KEY))
+    if low == high:
+        return None  # constant on the finite doubles (or not monotone): leave it
+    var = Var(index)
+    if high:  # an up-set: x >= a
+        a = unkey(first_true(lambda k: passes(op, unkey(k)), MIN_KEY, MAX_KEY))
+        options = [Compare(">=", var, Const(a))]
+        below = math.nextafter(a, -math.inf)
+        if math.isfinite(below):
+            options.append(Compare(">", var, Const(below)))
+    else:  # a down-set: x <= b
+        b = unkey(first_true(lambda k: not passes(op, unkey(k)), MIN_KEY, MAX_KEY) - 1)
+        options = [Compare("<=", var, Const(b))]
+        above = math.nextafter(b, math.inf)
+        if math.isfinite(above):
+            options.append(Compare("<", var, Const(above)))
+    return min(options, key=lambda c: (len(repr(_value(c))), c.op not in (op, _FLIP[op])))
+
+
+def _point(index: int, op: str, passes: Callable[[str, float], bool]) -> Compare | None:
+    """``x == a`` (or ``!=``) when exactly one double ``a`` makes both sides equal."""
+    at_least = _ray(index, ">=", passes)
+    at_most = _ray(index, "<=", passes)
+    if at_least is None or at_most is None:
         return None
-    if not exact and _ROUND_UP[op] and Fraction(nearest) < value:
-        nearest = math.nextafter(nearest, math.inf)
-    if not exact and not _ROUND_UP[op] and Fraction(nearest) > value:
-        nearest = math.nextafter(nearest, -math.inf)
-    return nearest if math.isfinite(nearest) else None
+    ends = sorted((_edge(at_least), _edge(at_most)))
+    if ends[0] != ends[1]:
+        return None
+    return Compare(op, Var(index), Const(ends[0]))  # type: ignore[arg-type]
 
 
-def _weighted_sum(form: Linear) -> Expr:
-    """``w0*x[i] ± |w1|*x[j] …`` left to right; weight 1 is the bare variable."""
-    total: Expr | None = None
-    for index, weight in form.coeffs:
-        w = float(weight)
-        if total is None:
-            total = _term(w, index) if w != -1.0 else Neg(Var(index))
-        else:
-            total = BinOp("+" if w > 0 else "-", total, _term(abs(w), index))
-    if total is None:
-        raise ValueError("a canonical form needs a variable")
-    return total
+def _edge(ray: Compare) -> float:
+    """The last double inside a ray ``x op c``."""
+    value = _value(ray)
+    if ray.op == "<":
+        return math.nextafter(value, -math.inf)
+    if ray.op == ">":
+        return math.nextafter(value, math.inf)
+    return value
 
 
-def _term(weight: float, index: int) -> Expr:
-    return Var(index) if weight == 1.0 else BinOp("*", Const(weight), Var(index))
+def _value(test: Compare) -> float:
+    assert isinstance(test.right, Const)
+    return test.right.value
+
+
+def _monotone_var(test: Compare) -> int | None:
+    """The variable a one-sided, read-once test is monotone in, else ``None``."""
+    sides = [test.left, test.right]
+    reading = [side for side in sides if any(True for _ in expr_vars(side))]
+    if len(reading) != 1 or not all(isinstance(s, Const) for s in sides if s is not reading[0]):
+        return None
+    found = list(expr_vars(reading[0]))
+    if len(found) != 1 or not _read_once(reading[0]):
+        return None
+    return found[0]
+
+
+def _read_once(expr: Expr) -> bool:
+    """Whether ``expr`` reads its variable once, every other operand being a ``Const``."""
+    match expr:
+        case Var():
+            return True
+        case Neg(operand=operand):
+            return _read_once(operand)
+        case BinOp(op=op, left=left, right=right):
+            if isinstance(right, Const) and (op != "/" or right.value != 0.0):
+                return _read_once(left)
+            if isinstance(left, Const) and op != "/":
+                return _read_once(right)
+            return False
+        case _:
+            return False

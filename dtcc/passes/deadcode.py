@@ -11,17 +11,21 @@ the task's input bounds is replaced by the branch that is always taken. Proofs a
 - non-linear tests (calls, products of variables, division by a variable) are left alone
   and say nothing to the tests below them.
 
-Contract (what "provably" means). The proof is over real-valued observations inside
-``bounds`` (closed intervals, ±inf meaning unbounded; inputs without a bound are unbounded):
-the DESIGN's task bounds, where observations are finite numbers, never NaN. Under it:
+Contract (what "provably" means): the pruned tree decides exactly as the original, in
+IEEE-754 doubles, for every observation of finite numbers inside ``bounds`` (closed
+intervals, ±inf meaning unbounded; inputs without a bound are unbounded). The caller passes
+only bounds the environment really enforces (``TaskSpec.enforced``). Reasoning is over the
+reals, and the float evaluation is tied to it by a margin:
 
-- a test on one variable against a constant (``x[i] < c``, ``c >= x[i]``) is evaluated in
-  floating point exactly as over the reals, so the pruned tree decides exactly as before;
-- a test with arithmetic (``0.3*x[0] + 0.2*x[1] < 0.5``) is proven over the reals; the
-  float evaluation may differ from the real one within a few ulps of its hyperplane, so the
-  decision is kept for inputs that are not that close to a threshold;
-- a NaN input takes ``else`` at every ordered test, so a NaN may reach a branch the proof
-  calls impossible; NaN observations are outside the contract.
+- a bare test of one input against a constant (``x[i] < c``) has no rounding: its float
+  value *is* its real value, so it is decided and learned from exactly;
+- a linear test with arithmetic (``0.3*x[0] + 0.2*x[1] < 0.5``) is decided only when the
+  real value of ``left - right`` keeps a distance from 0 larger than the worst rounding of
+  the float evaluation over the box (``floats.rounding_error``, which also rules out
+  overflow); a path learns the test widened by that margin. A test reading an unbounded
+  input through a rounded operation has no margin, so it is neither decided nor learned
+  from;
+- NaN and ±inf observations are outside the contract (a NaN takes ``else`` everywhere).
 
 A test that reads no input (``0.1 + 0.2 > 0.3``, ``1/0 > 1``) is evaluated with the
 reference interpreter, so it is decided exactly as at run time. With ``bounds=None`` only
@@ -42,14 +46,15 @@ from dtcc.errors import IRError
 from dtcc.ir.interpret import test as evaluate_test
 from dtcc.ir.nodes import Compare, Leaf, Split, Tree
 from dtcc.ir.walk import expr_vars, number_leaves
+from dtcc.passes.floats import rounding_error
 from dtcc.passes.linear import Constraint, Linear, compare_form
 
-__all__ = ["deadcode"]
+__all__ = ["NEGATION", "decide", "deadcode", "holds_region", "learn"]
 
 Box: TypeAlias = tuple[tuple[float, float], ...]
 Alternatives: TypeAlias = tuple[tuple[Constraint, ...], ...]
 _MAX_LP_ROWS = 64  # beyond this a proof is not attempted (sympy's simplex is exact but slow)
-_NEGATION = {"<": ">=", "<=": ">", ">": "<=", ">=": "<", "==": "!=", "!=": "=="}
+NEGATION = {"<": ">=", "<=": ">", ">": "<=", ">=": "<", "==": "!=", "!=": "=="}
 
 
 def deadcode(tree: Tree, bounds: Sequence[tuple[float, float]] | None = None) -> Tree:
@@ -84,54 +89,102 @@ def _prune(node: Tree, path: tuple[Constraint, ...], box: Box) -> Tree:
         case Leaf():
             return node
         case Split(test=test, then=then, other=other):
-            verdict = _decide(test, path, box)
+            verdict = decide(test, path, box)
             if verdict is True:
                 return _prune(then, path, box)
             if verdict is False:
                 return _prune(other, path, box)
-            then_path = path + _assume(test, test.op)
-            other_path = path + _assume(test, _NEGATION[test.op])
+            then_path = path + learn(test, test.op, box)
+            other_path = path + learn(test, NEGATION[test.op], box)
             return Split(test, _prune(then, then_path, box), _prune(other, other_path, box))
         case _:
             raise TypeError(f"not a tree node: {type(node).__name__}")
 
 
-def _alternatives(form: Linear, op: str) -> Alternatives:
-    """``form op 0`` as a disjunction of conjunctions of ``<``, ``<=``, ``==`` rows."""
-    neg = form.scale(Fraction(-1))
+def _shift(form: Linear, amount: Fraction) -> Linear:
+    return Linear(form.coeffs, form.const + amount)
+
+
+def _float_form(test: Compare, box: Box) -> tuple[Linear, Fraction] | None:
+    """``left - right`` over the reals and the margin its float value keeps within.
+
+    ``None`` for a non-linear test, or one whose rounding cannot be bounded on ``box`` (a
+    rounded operation on an unbounded input, or a possible overflow).
+    """
+    found = compare_form(test)
+    if found is None:
+        return None
+    left, right = rounding_error(test.left, box), rounding_error(test.right, box)
+    if left is None or right is None:
+        return None
+    return found[0], left + right
+
+
+def holds_region(op: str, form: Linear, margin: Fraction) -> Alternatives:
+    """Rows (a disjunction of conjunctions) outside which the float test ``op`` is true.
+
+    The float test compares ``d = fl(left) - fl(right)`` with 0 exactly, and ``|d - f| <=
+    margin`` where ``f`` is the real ``form``; the float test is surely true wherever ``f``
+    keeps ``margin`` away from failing it, so it can only fail where one of these holds.
+    """
+    up, down = _shift(form, margin), _shift(form, -margin)
+    neg = Fraction(-1)
     match op:
-        case "<" | "<=" | "==":
-            return ((Constraint(form, op),),)
+        case "<":
+            return ((Constraint(up.scale(neg), "<="),),)  # f + m >= 0
+        case "<=":
+            return ((Constraint(up.scale(neg), "<"),),)  # f + m > 0
         case ">":
-            return ((Constraint(neg, "<"),),)
+            return ((Constraint(down, "<="),),)  # f - m <= 0
         case ">=":
-            return ((Constraint(neg, "<="),),)
+            return ((Constraint(down, "<"),),)  # f - m < 0
+        case "==":
+            if margin:
+                return ((),)  # never proven true with a margin
+            return ((Constraint(form, "<"),), (Constraint(form.scale(neg), "<"),))
         case "!=":
-            return ((Constraint(form, "<"),), (Constraint(neg, "<"),))
+            return ((Constraint(down, "<="), Constraint(up.scale(neg), "<=")),)  # |f| <= m
         case _:
             raise ValueError(f"unknown comparison operator {op!r}")
 
 
-def _assume(test: Compare, op: str) -> tuple[Constraint, ...]:
-    """What the path learns when ``test`` evaluates like ``op`` (nothing if not convex)."""
-    form = compare_form(test)
-    if form is None or form[0].is_constant:
+def learn(test: Compare, op: str, box: Box) -> tuple[Constraint, ...]:
+    """What the path learns over the reals when the float ``test`` evaluates like ``op``.
+
+    A float ``d op 0`` puts the real ``f`` within ``margin`` of it: ``d < 0`` gives
+    ``f < margin``. Nothing is learned from a disjunction (``!=``) or an unbounded test.
+    """
+    found = _float_form(test, box)
+    if found is None or found[0].is_constant:
         return ()
-    options = _alternatives(form[0], op)
-    return options[0] if len(options) == 1 else ()
+    form, margin = found
+    neg = Fraction(-1)
+    match op:
+        case "<" | "<=":
+            return (Constraint(_shift(form, -margin), op),)
+        case ">" | ">=":
+            return (Constraint(_shift(form, margin).scale(neg), "<" if op == ">" else "<="),)
+        case "==":
+            if not margin:
+                return (Constraint(form, "=="),)
+            return (Constraint(_shift(form, -margin), "<="),
+                    Constraint(_shift(form, margin).scale(neg), "<="))
+        case _:
+            return ()
 
 
-def _decide(test: Compare, path: tuple[Constraint, ...], box: Box) -> bool | None:
-    """True / False when the test is proven constant on the path, else None."""
+def decide(test: Compare, path: tuple[Constraint, ...], box: Box) -> bool | None:
+    """True / False when the float test is proven constant on the path, else None."""
     if not any(True for side in (test.left, test.right) for _ in expr_vars(side)):
         return evaluate_test(test, ())  # no input read: run time computes exactly this
-    form = compare_form(test)
-    if form is None:
+    found = _float_form(test, box)
+    if found is None:
         return None
-    linear, op = form
-    if not any(_feasible(path, alt, box) for alt in _alternatives(linear, _NEGATION[op])):
+    form, margin = found
+    if not any(_feasible(path, alt, box) for alt in holds_region(test.op, form, margin)):
         return True
-    if not any(_feasible(path, alt, box) for alt in _alternatives(linear, op)):
+    negated = NEGATION[test.op]
+    if not any(_feasible(path, alt, box) for alt in holds_region(negated, form, margin)):
         return False
     return None
 

@@ -12,7 +12,22 @@ compared, so a parent whose sides become equal only after merging is merged too.
 
 from __future__ import annotations
 
-from dtcc.ir.nodes import Leaf, Learned, Split, Tree
+from typing import TypeAlias
+
+from dtcc.ir.nodes import (
+    BinOp,
+    Call,
+    Compare,
+    Const,
+    Expr,
+    Leaf,
+    Learned,
+    Neg,
+    Split,
+    Tree,
+    Value,
+    Var,
+)
 from dtcc.ir.walk import leaves, number_leaves
 
 __all__ = ["merge"]
@@ -37,18 +52,37 @@ def _merge(node: Tree) -> Tree:
 
 
 def _same_decision(a: Tree, b: Tree) -> bool:
-    """Equal up to leaf ids and free of learned leaves (whose actions may still differ)."""
+    """Equal up to leaf ids and free of learned leaves (whose actions may still differ).
+
+    Compared by ``_key``, not ``==``: dataclass equality says ``0.0 == -0.0``, but a
+    regression leaf's sign reaches the output and ``1/(x * -0.0)`` is not ``1/(x * 0.0)``.
+    """
     if any(isinstance(leaf.output, Learned) for leaf in leaves(a) + leaves(b)):
         return False
-    return _anonymous(a) == _anonymous(b)
+    return _key(a) == _key(b)
 
 
-def _anonymous(node: Tree) -> Tree:
-    """The tree with every leaf id set to 0, so equality ignores numbering."""
+Key: TypeAlias = tuple[object, ...]
+
+
+def _key(node: Tree | Expr | Compare) -> Key:
+    """The node as nested tuples, every float by its bits, leaf ids left out."""
     match node:
+        case Leaf(output=Value(v=v)):
+            return ("value", v.hex())
         case Leaf(output=output):
-            return Leaf(0, output)
+            return ("leaf", output)
         case Split(test=test, then=then, other=other):
-            return Split(test, _anonymous(then), _anonymous(other))
+            return ("split", _key(test), _key(then), _key(other))
+        case Compare(op=op, left=left, right=right) | BinOp(op=op, left=left, right=right):
+            return (type(node).__name__, op, _key(left), _key(right))
+        case Const(value=value):
+            return ("const", value.hex())
+        case Var(index=index):
+            return ("var", index)
+        case Neg(operand=operand):
+            return ("neg", _key(operand))
+        case Call(fn=fn, args=args):
+            return ("call", fn, *(_key(arg) for arg in args))
         case _:
-            raise TypeError(f"not a tree node: {type(node).__name__}")
+            raise TypeError(f"not an IR node: {type(node).__name__}")

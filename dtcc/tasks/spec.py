@@ -4,8 +4,11 @@ A ``TaskSpec`` is the one place that knows an environment's input names, the wor
 reads ("pole angle θ"), units, bounds and action names. The IR only ever sees its
 ``Signature``; emitters see its ``InputSpec`` tuple; the RL layer calls ``make``.
 
-Bounds are the observation space's own (sound: every observation lies inside them, which is
-what a dead-branch pass may rely on). The thesis (chapter 3.2, Tables 3.1–3.3) also gives
+``InputSpec`` bounds are the observation space's own, which gymnasium does not enforce
+(LunarLander reaches p_y = 20.8 against 2.5), so proofs use ``TaskSpec.enforced`` instead:
+a bound only where the dynamics keep every observation inside it, rounded outward to the
+float32 the environment returns (MountainCar's -1.2 clip arrives as -1.2000000476837158),
+and ±FLT_MAX for other components of a float32 observation. The thesis (chapter 3.2, Tables 3.1–3.3) also gives
 working ranges for inputs the space leaves unbounded, e.g. CartPole's velocities; those are
 kept separately as ``scales`` and used only for min-max normalisation.
 """
@@ -47,6 +50,8 @@ class TaskSpec:
         action_bounds: ``(low, high)`` per continuous action component (the action Box's
             own bounds), what the co-evolved action sets are clipped to; empty if discrete.
         action_units: The unit of each continuous action component ("" if dimensionless).
+        enforced: ``(low, high)`` per input that every observation the policy is asked
+            about really lies in (see the module docstring); default: unbounded.
     """
 
     id: str
@@ -60,6 +65,7 @@ class TaskSpec:
     kind: str = "gymnasium"
     action_bounds: tuple[tuple[float, float], ...] = ()
     action_units: tuple[str, ...] = ()
+    enforced: tuple[tuple[float, float], ...] = ()
 
     def __post_init__(self) -> None:
         for spec in self.inputs:
@@ -69,6 +75,10 @@ class TaskSpec:
             raise DtccError(f"task {self.id}", "input names are not unique")
         if not self.scales:
             object.__setattr__(self, "scales", tuple((i.low, i.high) for i in self.inputs))
+        if not self.enforced:
+            object.__setattr__(self, "enforced", ((-_INF, _INF),) * len(self.inputs))
+        if len(self.enforced) != len(self.inputs):
+            raise DtccError(f"task {self.id}", "one (low, high) enforced bound per input")
         if len(self.scales) != len(self.inputs):
             raise DtccError(f"task {self.id}", "one (low, high) scale per input is required")
         if self.output_kind == "continuous":
@@ -122,6 +132,31 @@ def _inputs(rows: list[tuple[str, str, str, float, float]]) -> tuple[InputSpec, 
 
 
 _INF = math.inf
+_FLT_MAX = float(np.finfo(np.float32).max)
+
+
+def _f32(value: float, up: bool) -> float:
+    """``value`` rounded outward to the nearest float32 at or beyond it."""
+    near = float(np.float32(value))
+    if (near < value) if up else (near > value):
+        near = float(np.nextafter(np.float32(near), np.float32(_INF if up else -_INF)))
+    return near
+
+
+def _outward(low: float, high: float) -> tuple[float, float]:
+    return _f32(low, up=False), _f32(high, up=True)
+
+
+_FREE32 = (-_FLT_MAX, _FLT_MAX)
+# CartPole ends an episode once |x| > 2.4 or |θ| > 0.2095 (float64 state); one Euler step of
+# 0.02 s from inside cannot reach the space's 4.8 m or 0.419 rad (that would take |v| > 120
+# m/s or |ω| > 10 rad/s, beyond what the force and gravity build up there), so the space's
+# bounds hold for every observation, terminal ones included, once rounded to float32.
+_CARTPOLE_ENFORCED = (_outward(-4.8, 4.8), _FREE32, _outward(-0.41887903, 0.41887903), _FREE32)
+# MountainCar clips position to [-1.2, 0.6] and velocity to ±0.07 in float64 every step.
+_MOUNTAINCAR_ENFORCED = (_outward(-1.2, 0.6), _outward(-0.07, 0.07))
+# LunarLander enforces nothing but the legs' contact flags (exactly 0.0 or 1.0).
+_LANDER_ENFORCED = (_FREE32,) * 6 + ((0.0, 1.0), (0.0, 1.0))
 _CARTPOLE = TaskSpec(
     id="CartPole-v1",
     inputs=_inputs([
@@ -135,6 +170,7 @@ _CARTPOLE = TaskSpec(
     max_episode_steps=500,
     # Table 3.1: const_x [-4.8, 4.8), const_v [-5, 5), const_θ ±0.418, const_ω ±0.836.
     scales=((-4.8, 4.8), (-5.0, 5.0), (-0.418, 0.418), (-0.836, 0.836)),
+    enforced=_CARTPOLE_ENFORCED,
 )
 _MOUNTAINCAR_INPUTS = _inputs([
     ("position", "car position x", "m", -1.2, 0.6),
@@ -142,14 +178,14 @@ _MOUNTAINCAR_INPUTS = _inputs([
 ])
 _MOUNTAINCAR = TaskSpec(
     id="MountainCar-v0", inputs=_MOUNTAINCAR_INPUTS, actions=("left", "none", "right"),
-    solve_threshold=-110.0, max_episode_steps=200,
+    solve_threshold=-110.0, max_episode_steps=200, enforced=_MOUNTAINCAR_ENFORCED,
 )
 # Actions are the environment's normalised commands in [-1, 1] (dimensionless): the car's
 # force is action · 0.0015, the lander's engines throttle by them (chapter 4.3.3).
 _MOUNTAINCAR_CONT = TaskSpec(
     id="MountainCarContinuous-v0", inputs=_MOUNTAINCAR_INPUTS, actions=("force",),
     output_kind="continuous", solve_threshold=90.0, max_episode_steps=999,
-    action_bounds=((-1.0, 1.0),),
+    action_bounds=((-1.0, 1.0),), enforced=_MOUNTAINCAR_ENFORCED,
 )
 _LANDER_INPUTS = _inputs([
     ("p_x", "horizontal position p_x", "m", -2.5, 2.5),
@@ -167,19 +203,20 @@ _LANDER_SCALES = ((-1.5, 1.5), (-1.5, 1.5), (-5.0, 5.0), (-5.0, 5.0), (-math.pi,
 _LANDER = TaskSpec(
     id="LunarLander-v3", inputs=_LANDER_INPUTS, actions=("nop", "left", "main", "right"),
     solve_threshold=200.0, max_episode_steps=1000, scales=_LANDER_SCALES,
+    enforced=_LANDER_ENFORCED,
 )
 _LANDER_CONT = TaskSpec(
     id="LunarLander-v3", inputs=_LANDER_INPUTS, actions=("main", "lateral"),
     output_kind="continuous", solve_threshold=200.0, max_episode_steps=1000,
     scales=_LANDER_SCALES, env_kwargs=(("continuous", True),),
-    action_bounds=((-1.0, 1.0), (-1.0, 1.0)),
+    action_bounds=((-1.0, 1.0), (-1.0, 1.0)), enforced=_LANDER_ENFORCED,
 )
 # The same task under gymnasium's own id for it, so a config (and a policy file's task id)
 # can name it with one string: ``dtcc test`` finds the task again from the id alone.
 _LANDER_CONT_ID = TaskSpec(
     id="LunarLanderContinuous-v3", inputs=_LANDER_INPUTS, actions=("main", "lateral"),
     output_kind="continuous", solve_threshold=200.0, max_episode_steps=1000,
-    scales=_LANDER_SCALES, action_bounds=((-1.0, 1.0), (-1.0, 1.0)),
+    scales=_LANDER_SCALES, action_bounds=((-1.0, 1.0), (-1.0, 1.0)), enforced=_LANDER_ENFORCED,
 )
 
 BUILTIN_TASKS: dict[str, TaskSpec] = {
@@ -249,8 +286,10 @@ def _generic(task_id: str, kwargs: Mapping[str, Any]) -> TaskSpec:
     else:
         raise DtccError(f"task {task_id}",
                         f"action space {act_space} is neither Discrete nor a flat Box")
+    free = _FREE32 if obs_space.dtype == np.float32 else (-_INF, _INF)
     return TaskSpec(
         id=task_id, inputs=inputs, actions=actions, output_kind=kind,  # type: ignore[arg-type]
+        enforced=(free,) * len(inputs),
         solve_threshold=math.inf if threshold is None else float(threshold),
         max_episode_steps=limit, env_kwargs=tuple(sorted(kwargs.items())),
         action_bounds=bounds,

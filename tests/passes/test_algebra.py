@@ -32,13 +32,20 @@ def test_equivalent_one_variable_conditions_share_a_form() -> None:
     assert _test("2*x[0] < 1") == _test("x[0] < 0.5") == Compare("<", Var(0), Const(0.5))
     assert _test("0.5 > x[0]") == Compare("<", Var(0), Const(0.5))
     assert _test("-x[0] < 1") == Compare(">", Var(0), Const(-1.0))
-    assert _test("x[0] / 4 + 1 >= 2") == Compare(">=", Var(0), Const(4.0))
+    # In doubles x/4 + 1 >= 2 already holds one ulp below 4 (2 - 2**-53 rounds to 2).
+    original = parse("if x[0] / 4 + 1 >= 2 then action(0) else action(1)")
+    got = _test("x[0] / 4 + 1 >= 2")
+    assert got.left == Var(0) and isinstance(got.right, Const)
+    below = math.nextafter(4.0, 0.0)
+    for x in (math.nextafter(below, 0.0), below, 4.0):
+        assert holds(got, (x,)) == holds(splits(original)[0].test, (x,))
+    assert holds(got, (below,))
 
 
-def test_linear_conditions_move_constants_right_in_index_order() -> None:
-    got = _test("0.5*x[2] + 1 + 0.25*x[0] - 3 < 0")
-    assert got == Compare("<", BinOp("+", BinOp("*", Const(0.25), Var(0)),
-                                     BinOp("*", Const(0.5), Var(2))), Const(2.0))
+def test_multi_variable_tests_are_not_rearranged() -> None:
+    # Reordering the terms changes the rounding: not float-exact, so not done.
+    text = "0.5*x[2] + 1 + 0.25*x[0] - 3 < 0"
+    assert _test(text) == splits(parse(f"if {text} then action(0) else action(1)"))[0].test
 
 
 def test_zero_weights_and_ones_are_dropped() -> None:
@@ -60,16 +67,14 @@ def test_costlier_canonical_form_is_not_used() -> None:
 
 
 def test_threshold_rounding_keeps_one_variable_tests_exact() -> None:
-    # 3*x < 1 means x < 1/3 over the reals; the rounded threshold must agree for every double,
-    # in particular the doubles around 1/3.
+    # The bare test must agree with fl(3*x) op 1 on every double, above all around 1/3.
     for op in ("<", "<=", ">", ">="):
         test = _test(f"3*x[0] {op} 1")
         assert test.left == Var(0) and isinstance(test.right, Const)
         c = test.right.value
+        original = Compare(op, BinOp("*", Const(3.0), Var(0)), Const(1.0))  # type: ignore[arg-type]
         for x in (math.nextafter(c, -1.0), c, math.nextafter(c, 2.0), 1 / 3):
-            exact = {"<": 3 * Fraction(x) < 1, "<=": 3 * Fraction(x) <= 1,
-                     ">": 3 * Fraction(x) > 1, ">=": 3 * Fraction(x) >= 1}[op]
-            assert holds(test, (x,)) == exact, (op, x)
+            assert holds(test, (x,)) == holds(original, (x,)), (op, x)
 
 
 def test_folding_is_float_exact() -> None:

@@ -74,24 +74,28 @@ def test_oblique_condition_impossible_within_bounds() -> None:
     assert deadcode(tree, bounds=[(0, 2), (0, 1)]) == tree
 
 
-def test_oblique_condition_implied_by_path() -> None:
-    # x0 < 0 and x1 < 0 on the path imply x0 + 2 x1 < 0 (strict: needs the slack LP).
-    tree = parse("if x[0] < 0 then (if x[1] < 0 then (if dot([1, 2]) < 0 then action(0) "
+def test_oblique_condition_implied_by_path_with_a_margin() -> None:
+    # x0 < -0.5 and x1 < -0.5 on [-10, 10]^2 give x0 + 2 x1 < -1.5, far beyond rounding.
+    tree = parse("if x[0] < -0.5 then (if x[1] < -0.5 then (if dot([1, 2]) < 0 then action(0) "
                  "else action(1)) else action(2)) else action(2)")
-    assert deadcode(tree) == parse(
-        "if x[0] < 0 then (if x[1] < 0 then action(0) else action(2)) else action(2)")
-    # On the boundary: x0 <= 0, x1 <= 0 allow x0 + 2 x1 == 0, so "< 0" is not proven.
-    closed = parse("if x[0] <= 0 then (if x[1] <= 0 then (if dot([1, 2]) < 0 then action(0) "
-                   "else action(1)) else action(2)) else action(2)")
-    assert deadcode(closed) == closed
+    box = [(-10.0, 10.0), (-10.0, 10.0)]
+    assert deadcode(tree, box) == parse(
+        "if x[0] < -0.5 then (if x[1] < -0.5 then action(0) else action(2)) else action(2)")
+    # Unbounded inputs: the rounding of 2*x[1] has no bound (it may overflow), so no proof.
+    assert deadcode(tree) == tree
+    # x0 < 0, x1 < 0 let x0 + 2 x1 come arbitrarily close to 0: no margin, no proof.
+    touching = parse("if x[0] < 0 then (if x[1] < 0 then (if dot([1, 2]) < 0 then action(0) "
+                     "else action(1)) else action(2)) else action(2)")
+    assert deadcode(touching, box) == touching
 
 
 def test_oblique_ancestor_decides_orthogonal_child() -> None:
-    # x0 + x1 < 1 with x1 >= 0 (bounds) implies x0 < 1.
-    tree = parse("if x[0] + x[1] < 1 then (if x[0] >= 1 then action(0) else action(1)) "
+    # x0 + x1 < 1 with x1 >= 0 (bounds) implies x0 < 1 + rounding, so x0 >= 1.5 is impossible.
+    tree = parse("if x[0] + x[1] < 1 then (if x[0] >= 1.5 then action(0) else action(1)) "
                  "else action(2)")
-    assert deadcode(tree, bounds=[(-INF, INF), (0, INF)]) == parse(
+    assert deadcode(tree, bounds=[(-1e6, 1e6), (0, 1e6)]) == parse(
         "if x[0] + x[1] < 1 then action(1) else action(2)")
+    assert deadcode(tree, bounds=[(-1e6, 1e6), (-1e6, 1e6)]) == tree
     assert deadcode(tree) == tree
 
 
@@ -108,8 +112,8 @@ def test_non_linear_tests_are_left_alone() -> None:
 
 def test_constant_tests() -> None:
     assert deadcode(parse("if 1 < 2 then action(0) else action(1)")) == parse("action(0)")
-    assert deadcode(parse("if x[0] - x[0] > 1 then action(0) else action(1)")) == \
-        parse("action(1)")
+    assert deadcode(parse("if x[0] - x[0] > 1 then action(0) else action(1)"),
+                    [(-1e6, 1e6)]) == parse("action(1)")
 
 
 def test_bad_bounds_raise() -> None:
@@ -162,14 +166,15 @@ def test_random_trees_keep_decision(tree: Tree, obs: tuple[float, ...]) -> None:
 def test_oblique_equalities_use_the_lp() -> None:
     tree = parse("if x[0] + x[1] == 1 then (if x[0] + x[1] > 0.5 then action(0) else action(1))"
                  " else action(2)")
-    assert deadcode(tree) == parse("if x[0] + x[1] == 1 then action(0) else action(2)")
+    box = [(-1e6, 1e6)] * 2
+    assert deadcode(tree, box) == parse("if x[0] + x[1] == 1 then action(0) else action(2)")
     ne = parse("if x[0] + x[1] != 1 then action(0) else "
-               "(if x[0] + x[1] < 1 then action(1) else action(2))")
-    assert deadcode(ne) == parse("if x[0] + x[1] != 1 then action(0) else action(2)")
-    # x0 - x1 == 0 and x0 + x1 == 2 pin x0 = x1 = 1; x0 < 1 is then impossible.
-    pinned = parse("if x[0] - x[1] == 0 then (if x[0] + x[1] == 2 then (if x[0] < 1 then "
+               "(if x[0] + x[1] < 0.9 then action(1) else action(2))")
+    assert deadcode(ne, box) == parse("if x[0] + x[1] != 1 then action(0) else action(2)")
+    # x0 - x1 == 0 and x0 + x1 == 2 pin x0 = x1 = 1 (up to rounding); x0 < 0.99 is impossible.
+    pinned = parse("if x[0] - x[1] == 0 then (if x[0] + x[1] == 2 then (if x[0] < 0.99 then "
                    "action(0) else action(1)) else action(2)) else action(2)")
-    assert deadcode(pinned) == parse("if x[0] - x[1] == 0 then (if x[0] + x[1] == 2 then "
+    assert deadcode(pinned, box) == parse("if x[0] - x[1] == 0 then (if x[0] + x[1] == 2 then "
                                      "action(1) else action(2)) else action(2)")
 
 

@@ -63,8 +63,10 @@ def test_minmax_bounds_are_the_space_bounds_mapped() -> None:
     policy = Policy(Program(inputs, tree, Outputs("discrete", task.actions), features,
                             task_id=task.id))
     bounds = proof_bounds(policy, task)
-    assert bounds[0][0] <= 0.0 <= bounds[0][1] and math.isclose(bounds[0][1], 1.0)
-    assert bounds[1] == (-math.inf, math.inf)  # velocity is unbounded in the space
+    # The enforced bounds are the space's, rounded outward to float32.
+    assert bounds[0][0] <= 0.0 and 1.0 <= bounds[0][1] and math.isclose(bounds[0][1], 1.0,
+                                                                         rel_tol=1e-6)
+    assert bounds[1][1] > 1e37  # velocity: bounded by float32 alone
 
 
 @pytest.mark.e2e

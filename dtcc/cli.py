@@ -33,6 +33,8 @@ _COMMANDS: list[tuple[str, str | None]] = [
     ("dtcc.commands.compile", None),
     ("dtcc.commands.inspect", None),
     ("dtcc.commands.simplify", None),
+    ("dtcc.commands.verify", None),
+    ("dtcc.commands.explain", None),
 ]
 
 

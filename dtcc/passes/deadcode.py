@@ -49,7 +49,7 @@ from dtcc.ir.walk import expr_vars, number_leaves
 from dtcc.passes.floats import rounding_error
 from dtcc.passes.linear import Constraint, Linear, compare_form
 
-__all__ = ["NEGATION", "decide", "deadcode", "holds_region", "learn"]
+__all__ = ["NEGATION", "deadcode", "decide", "feasible", "holds_region", "learn", "witness"]
 
 Box: TypeAlias = tuple[tuple[float, float], ...]
 Alternatives: TypeAlias = tuple[tuple[Constraint, ...], ...]
@@ -321,3 +321,37 @@ def _matrices(
     upper.append(line({}, 1))  # t <= 1 when strict rows ask for a margin, else t <= 0
     limits.append(Fraction(1 if strict else 0))
     return upper, limits, equal, targets, line({}, -1 if strict else 0)
+
+
+def feasible(rows: Sequence[Constraint], box: Box) -> bool:
+    """Whether the rows and the box have a real solution (True when too big to decide)."""
+    return _feasible((), tuple(rows), box)
+
+
+def witness(rows: Sequence[Constraint], box: Box) -> dict[int, Fraction] | None:
+    """A real solution of the rows within the box, as deep inside them as the LP finds.
+
+    Every inequality gets the shared slack ``t`` (maximised, at most 1), so the point keeps
+    away from the boundaries when it can; without room it may lie on a non-strict one.
+    ``None`` when infeasible or too big.
+    """
+    live = tuple(row for row in rows if not row.form.is_constant)
+    if any(not _holds(row.rel, row.form.const) for row in rows if row.form.is_constant):
+        return None
+    used = sorted({i for row in live for i, _ in row.form.coeffs})
+    if len(live) + 2 * len(used) > _MAX_LP_ROWS:
+        return None
+    local = {i: box[i] if i < len(box) else (-math.inf, math.inf) for i in used}
+    deep = frozenset(Constraint(r.form, "<") if r.rel == "<=" else r for r in live)
+    for attempt in (deep, frozenset(live)):
+        upper, limits, equal, targets, objective = _matrices(attempt, local, True)
+        try:
+            optimum, point = linprog(objective, upper, limits, equal or None, targets or None)
+        except (InfeasibleLPError, UnboundedLPError):
+            continue
+        strict = any(row.rel == "<" for row in attempt)
+        if strict and not -optimum > 0 and attempt is deep and deep != frozenset(live):
+            continue
+        width = len(used)
+        return {i: Fraction(point[k]) - Fraction(point[width + k]) for k, i in enumerate(used)}
+    return None

@@ -1,0 +1,64 @@
+"""``dtcc verify``: prove or refute a property of a policy for every enforced observation."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import typer
+
+from dtcc.policy import load
+from dtcc.review.verify import Verdict, verify
+from dtcc.validate import check_int
+
+__all__ = ["EXIT", "register"]
+
+EXIT = {"holds": 0, "fails": 1, "unknown": 3}
+"""Exit status per verdict (2 is an error, as for every dtcc command)."""
+
+
+def _text(result: Verdict, names: list[str]) -> str:
+    if result.verdict == "holds":
+        return (f"holds: proven on all {result.paths} paths for every observation within "
+                "the enforced bounds (exact rational LP, float rounding covered)")
+    if result.verdict == "unknown":
+        return (f"unknown: {result.undecided} of {result.paths} paths not decided (tests the "
+                f"LP cannot read); no counterexample in {result.searched} searched "
+                "observations — not a proof")
+    assert result.counterexample is not None
+    shown = ", ".join(f"{n} = {v!r}" for n, v in zip(names, result.counterexample, strict=True))
+    lines = [f"fails: counterexample {shown}", f"  the policy answers {result.answer} "
+             f"(leaf {result.leaf})"]
+    if result.confirmed is not None:
+        lines.append("  confirmed by " + ", ".join(
+            f"{k} ({v})" if v is not None else f"{k} (not run: no C compiler)"
+            for k, v in result.confirmed.items()))
+    return "\n".join(lines)
+
+
+def _verify(
+    policy_path: Path = typer.Argument(..., metavar="POLICY", help="A *.policy.json file."),
+    assume: list[str] = typer.Option([], "--assume", help="A condition on the raw inputs, "
+                                     "e.g. 'theta > 0.1' (repeat for several)."),
+    expect: str = typer.Option(..., "--expect", help="The answer expected, e.g. "
+                               "'action == push_right' or 'action != 0'."),
+    search: int = typer.Option(2000, "--search", help="Observations the fallback search "
+                               "may try on paths the LP cannot decide."),
+    seed: int = typer.Option(0, "--seed", help="Seed of the fallback search."),
+    as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
+) -> int:
+    """Prove (exit 0), refute with a confirmed counterexample (1), or say unknown (3)."""
+    check_int("--search", search, 0)
+    check_int("--seed", seed, 0)
+    policy = load(policy_path)
+    result = verify(policy, assume, expect, search=search, seed=seed)
+    if as_json:
+        typer.echo(json.dumps(result.to_json(), allow_nan=False))
+    else:
+        typer.echo(_text(result, [s.name for s in policy.program.inputs]))
+    return EXIT[result.verdict]
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``verify`` to the CLI."""
+    app.command("verify")(_verify)

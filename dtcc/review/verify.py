@@ -1,0 +1,193 @@
+"""``verify``: prove or refute "under these assumptions the policy answers like this".
+
+Every leaf of the tree is one path; a leaf whose answer breaks the expectation is a
+counterexample exactly when its path, the assumptions and the bounds can all hold at once.
+Each test on the path (and each assumption) is turned into exact rational rows by the same
+reasoning as the proven passes (``dtcc.passes.deadcode.learn``): a bare ``x op c`` test
+exactly, a linear test with arithmetic widened by its worst rounding over the box, so the
+rows contain every double the float test lets through. If the exact LP finds the rows
+infeasible for every offending leaf, the property **holds** for every observation in the
+box. A feasible path yields the LP's deepest point; it only becomes a **fails** verdict once
+running the policy on that double observation confirms it. Tests the LP cannot read
+(non-linear, or unbounded rounding) leave a path undecided; a seeded, bounded random search
+then looks for a concrete counterexample, and without one the verdict is **unknown**: a
+proof is never claimed without one.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator, Sequence
+from dataclasses import asdict, dataclass, field
+from fractions import Fraction
+from typing import Any, Literal
+
+import numpy as np
+
+from dtcc.ir.interpret import test as holds_at
+from dtcc.ir.nodes import Compare, Const, Leaf
+from dtcc.ir.walk import expr_vars
+from dtcc.passes.deadcode import NEGATION, feasible, learn, witness
+from dtcc.passes.linear import Constraint
+from dtcc.policy import Policy
+from dtcc.review.conditions import Expectation, parse_assumption, parse_expectation
+from dtcc.review.confirm import answers
+from dtcc.review.subject import Step, Subject, paths, subject
+
+__all__ = ["Verdict", "verify"]
+
+Box = tuple[tuple[float, float], ...]
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """The outcome of ``verify``; ``to_json`` is what ``dtcc verify --json`` prints."""
+
+    verdict: Literal["holds", "fails", "unknown"]
+    paths: int
+    counterexample: tuple[float, ...] | None = None
+    leaf: int | None = None
+    answer: str | None = None
+    confirmed: dict[str, str | None] | None = None
+    undecided: int = 0
+    searched: int = 0
+    box: Box = field(default=())
+
+    def to_json(self) -> dict[str, Any]:
+        """Plain JSON data (infinite bounds as null)."""
+        data = asdict(self)
+        data["counterexample"] = None if self.counterexample is None else list(
+            self.counterexample)
+        data["box"] = [[_finite(lo), _finite(hi)] for lo, hi in self.box]
+        return data
+
+
+def _finite(value: float) -> float | None:
+    return value if math.isfinite(value) else None
+
+
+def verify(policy: Policy, assume: Sequence[str], expect: str, *, search: int = 2000,
+           seed: int = 0, confirm: bool = True) -> Verdict:
+    """Decide ``expect`` for every observation in the enforced box satisfying ``assume``.
+
+    Args:
+        policy: the policy (learned leaves are resolved to their recorded actions).
+        assume: conditions over the raw inputs (policy DSL), all assumed at once.
+        expect: ``NAME OP VALUE`` about the answer (see ``dtcc.review.conditions``).
+        search: random observations the fallback search may try on undecided paths.
+        seed: seed of that search.
+        confirm: also run the emitted Python and C on a counterexample.
+
+    Raises:
+        DtccError: an assumption or the expectation does not parse for this policy.
+    """
+    view = subject(policy)
+    conditions = [parse_assumption(text, view.program) for text in assume]
+    expectation = parse_expectation(expect, view.program)
+    given = [row for test in conditions for row in learn(test, test.op, view.box)]
+    leaves = list(paths(view.program.tree, view.raw_tree))
+    undecided = 0
+    for leaf, steps in leaves:
+        if expectation.holds(leaf):
+            continue
+        rows = _path_rows(steps, view.box)
+        if rows is None or not feasible([*rows, *given], view.box):
+            continue
+        found = _confirm_point(view, [*rows, *given], conditions, expectation)
+        if found is not None:
+            return _fails(view, found, len(leaves), confirm)
+        undecided += 1
+    if not undecided:
+        return Verdict("holds", len(leaves), box=view.box)
+    rng = np.random.default_rng(seed)
+    for obs in _samples(view, conditions, rng, search):
+        if _violates(view, obs, conditions, expectation):
+            return _fails(view, obs, len(leaves), confirm, undecided, search)
+    return Verdict("unknown", len(leaves), undecided=undecided, searched=search, box=view.box)
+
+
+def _path_rows(steps: Sequence[Step], box: Box) -> list[Constraint] | None:
+    """The rows every observation reaching the leaf satisfies; None if it cannot be reached."""
+    rows: list[Constraint] = []
+    for step in steps:
+        test = step.raw
+        if not any(True for side in (test.left, test.right) for _ in expr_vars(side)):
+            if holds_at(test, ()) != step.taken:
+                return None
+            continue
+        rows += learn(test, test.op if step.taken else NEGATION[test.op], box)
+    return rows
+
+
+def _violates(view: Subject, obs: Sequence[float], conditions: Sequence[Compare],
+              expectation: Expectation) -> bool:
+    if not all(lo <= v <= hi for v, (lo, hi) in zip(obs, view.box, strict=True)):
+        return False
+    if not all(holds_at(test, obs) for test in conditions):
+        return False
+    return not expectation.holds(view.leaf(obs))
+
+
+def _confirm_point(view: Subject, rows: Sequence[Constraint], conditions: Sequence[Compare],
+                   expectation: Expectation) -> tuple[float, ...] | None:
+    """A double observation in the rows' region that really breaks the expectation."""
+    point = witness(rows, view.box)
+    if point is None:
+        return None
+    centre = _rounded(point, view.box)
+    rng = np.random.default_rng(0)
+    for obs in _around(centre, view.box, rng):
+        if _violates(view, obs, conditions, expectation):
+            return obs
+    return None
+
+
+def _rounded(point: dict[int, Fraction], box: Box) -> tuple[float, ...]:
+    values = []
+    for index, (lo, hi) in enumerate(box):
+        value = float(point[index]) if index in point else 0.0
+        values.append(min(max(value, lo), hi))
+    return tuple(values)
+
+
+def _around(centre: tuple[float, ...], box: Box, rng: np.random.Generator,
+            count: int = 200) -> Iterator[tuple[float, ...]]:
+    """The point, then Gaussian nudges at relative scales from 1e-15 to 1e-2."""
+    yield centre
+    base = np.asarray(centre)
+    for k in range(count):
+        scale = 10.0 ** (-15 + 13 * k / count)
+        nudged = base + rng.normal(size=base.shape) * scale * np.maximum(np.abs(base), 1e-3)
+        yield tuple(min(max(float(v), lo), hi) for v, (lo, hi) in zip(nudged, box, strict=True))
+
+
+def _constants(view: Subject, conditions: Sequence[Compare]) -> list[float]:
+    from dtcc.ir.walk import splits
+
+    tests = [s.test for s in splits(view.raw_tree)] + list(conditions)
+    found = {side.value for t in tests for side in (t.left, t.right) if isinstance(side, Const)}
+    return sorted(found | {v for c in list(found) for v in (math.nextafter(c, math.inf),
+                                                             math.nextafter(c, -math.inf))})
+
+
+def _samples(view: Subject, conditions: Sequence[Compare], rng: np.random.Generator,
+             count: int) -> Iterator[tuple[float, ...]]:
+    """Seeded observations: thresholds ± 1 ulp, zeros, bounds, and log-spread magnitudes."""
+    pool = [0.0, -0.0, *_constants(view, conditions)]
+    for _ in range(count):
+        row = []
+        for lo, hi in view.box:
+            if rng.random() < 0.4:
+                value = float(rng.choice(pool))
+            else:
+                value = float(rng.normal() * 10.0 ** rng.uniform(-3, 3))
+            row.append(min(max(value, lo), hi))
+        yield tuple(row)
+
+
+def _fails(view: Subject, obs: tuple[float, ...], n_paths: int, confirm: bool,
+           undecided: int = 0, searched: int = 0) -> Verdict:
+    leaf: Leaf = view.leaf(obs)
+    checked = answers(view.policy, obs) if confirm else None
+    return Verdict("fails", n_paths, obs, leaf.id, view.answer(leaf.output), checked,
+                   undecided, searched, view.box)

@@ -67,7 +67,8 @@ def _finite(value: float) -> float | None:
 
 
 def verify(policy: Policy, assume: Sequence[str], expect: str, *, search: int = 2000,
-           seed: int = 0, confirm: bool = True) -> Verdict:
+           seed: int = 0, confirm: bool = True,
+           box: Sequence[tuple[float, float]] | None = None) -> Verdict:
     """Decide ``expect`` for every observation in the enforced box satisfying ``assume``.
 
     Args:
@@ -77,11 +78,12 @@ def verify(policy: Policy, assume: Sequence[str], expect: str, *, search: int = 
         search: random observations the fallback search may try on undecided paths.
         seed: seed of that search.
         confirm: also run the emitted Python and C on a counterexample.
+        box: bounds of the raw inputs to prove within (default: the task's enforced ones).
 
     Raises:
         DtccError: an assumption or the expectation does not parse for this policy.
     """
-    view = subject(policy)
+    view = subject(policy, box)
     conditions = [parse_assumption(text, view.program) for text in assume]
     expectation = parse_expectation(expect, view.program)
     given = [row for test in conditions for row in learn(test, test.op, view.box)]

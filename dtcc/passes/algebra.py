@@ -35,7 +35,6 @@ Contract:
 from __future__ import annotations
 
 import math
-
 from collections.abc import Callable
 
 from dtcc.ir.interpret import test as evaluate_test

@@ -12,7 +12,7 @@ import pytest
 
 from dtcc.cli import main
 from dtcc.ir.execute import act
-from dtcc.ir.nodes import Action, Tree
+from dtcc.ir.nodes import Tree
 from dtcc.ir.parse import parse
 from dtcc.ir.program import Outputs, Program
 from dtcc.ir.walk import leaves
@@ -111,7 +111,7 @@ def cross_check(trees: int, seed: int) -> tuple[dict[str, int], list[str]]:
         result = verify(policy, [f"position > {threshold}"], f"action != {bad}", search=200,
                         confirm=False, box=BOX)
         seen[result.verdict] += 1
-        if result.verdict == "holds" and _dense(policy, lambda a, b: a > threshold, bad):
+        if result.verdict == "holds" and _dense(policy, lambda a, b, t=threshold: a > t, bad):
             wrong.append(f"holds, but sampling breaks it: {tree}")
         if result.verdict == "fails" and result.counterexample is not None:
             a, b = result.counterexample

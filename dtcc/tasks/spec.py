@@ -9,8 +9,9 @@ reads ("pole angle θ"), units, bounds and action names. The IR only ever sees i
 a bound only where the dynamics keep every observation inside it, rounded outward to the
 float32 the environment returns (MountainCar's -1.2 clip arrives as -1.2000000476837158),
 and ±FLT_MAX for other components of a float32 observation. The thesis (chapter 3.2,
-Tables 3.1–3.3) also gives working ranges for inputs the space leaves unbounded, e.g. CartPole's velocities; those are
-kept separately as ``scales`` and used only for min-max normalisation.
+Tables 3.1–3.3) also gives working ranges for inputs the space leaves unbounded, e.g.
+CartPole's velocities; those are kept separately as ``scales``, used only for min-max
+normalisation.
 """
 
 from __future__ import annotations

@@ -249,18 +249,27 @@ _TASK = Object({"kind": Text(), "id": Text(), "inputs": ListOf(_INPUT, nonempty=
                required=("inputs", "outputs"))
 _LEAF = Object({"action": Integer(null=True), "q": ListOf(Number()),
                 "visits": ListOf(Integer()), "coverage": Number(0.0, 1.0, null=True)})
+# Review results a rule sheet shows (``dtcc test --noise/--horizon --record``, ``--round``).
+_NOISE_POINT = Object({"sigma": Number(0.0), "mean": _SCORE, "std": Number(0.0, null=True),
+                       "episodes": _COUNT, "solved_share": Number(0.0, 1.0, null=True)},
+                      required=("sigma", "mean"))
+_HORIZON = Object({"steps": Integer(1), "mean": _SCORE, "std": Number(0.0, null=True),
+                   "min": _SCORE, "episodes": _COUNT}, required=("steps", "mean"), null=True)
+_ROUNDED = Object({"from": Number(), "to": Number(), "where": Text()}, required=("from", "to"))
+_FIGURES = Object({"noise": Text(null=True), "horizon": Text(null=True)}, null=True)
 _METRICS = Object({
     "train_mean": _SCORE, "test_mean": _SCORE, "test_std": Number(0.0, null=True),
     "test_episodes": _COUNT, "solved": Boolean(null=True),
     "solved_share": Number(0.0, 1.0, null=True), "complexity_M": _SCORE,
     "depth": _COUNT, "splits": _COUNT, "leaves": _COUNT,
+    "robustness": ListOf(_NOISE_POINT, null=True), "horizon": _HORIZON, "figures": _FIGURES,
 })
 _PROVENANCE = Object({
     "dtcc_version": Text(null=True), "grammar": Text(null=True),
     "grammar_sha256": Text(null=True), "phenotype": Text(null=True),
     "genotype": ListOf(Integer(), null=True), "seed": Integer(null=True),
     "generation": Integer(null=True), "passes": ListOf(Text(), null=True),
-    "command": Text(null=True),
+    "command": Text(null=True), "rounded": ListOf(_ROUNDED, null=True),
 })
 
 DOCUMENT: Final = Object({

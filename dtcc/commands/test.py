@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -12,8 +13,10 @@ from rich.console import Console
 from rich.table import Table
 
 from dtcc.errors import ConfigError
-from dtcc.policy import load
+from dtcc.policy import Policy, load
+from dtcc.review.robustness import horizon, horizon_plot, noise_curve, noise_plot, parse_sigmas
 from dtcc.scoring import policy_task, test_policy
+from dtcc.tasks import TaskSpec
 from dtcc.validate import check_int, check_number
 
 __all__ = ["register", "score_table"]
@@ -46,11 +49,21 @@ def _print(summary: dict[str, Any], title: str, as_json: bool) -> None:
     Console().print(table)
 
 
+_NOISE_HELP = ("σ of Gaussian input noise; several as '0,0.01,0.02' give the noise curve "
+               "(thesis Figure 3.13): a table and a PNG.")
+
+
 def _test(
     policy_path: Path = typer.Argument(..., metavar="POLICY", help="A *.policy.json file."),
     episodes: int = typer.Option(100, "--episodes", help="Test episodes."),
     seed: int = typer.Option(0, "--seed", help="Seed of the test episode stream (>= 0)."),
-    noise: float = typer.Option(0.0, "--noise", help="σ of Gaussian input noise."),
+    noise: str = typer.Option("0", "--noise", help=_NOISE_HELP),
+    horizon: int | None = typer.Option(None, "--horizon", help="Run episodes for up to N "
+                                       "steps (thesis Figures 3.11-3.12): a table and a PNG."),
+    plot: Path | None = typer.Option(None, "--plot", help="Where the curve's PNG goes "
+                                     "(default noise.png / horizon.png here)."),
+    record: bool = typer.Option(False, "--record", help="Record the curve in POLICY, so its "
+                                "rule sheet shows it."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
     data: Path | None = typer.Option(
         None, "--data", help="CSV table (tabular policies); every row is scored, training "
@@ -62,11 +75,22 @@ def _test(
         return
     check_int("--episodes", episodes, 1)
     check_int("--seed", seed, 0)
-    sigma = check_number("--noise", noise, 0.0)
+    try:
+        sigmas = parse_sigmas(noise)
+    except ValueError as exc:
+        raise ConfigError("--noise", str(exc)) from None
     policy = load(policy_path)
     if policy.program.task_kind == "tabular":
         raise ConfigError("dtcc test", f"{policy_path} is a tabular policy: give --data FILE")
     task = policy_task(policy)
+    if horizon is not None:
+        check_int("--horizon", horizon, 1)
+        _horizon(policy_path, policy, task, horizon, episodes, seed, plot, record, as_json)
+        return
+    if len(sigmas) > 1:
+        _curve(policy_path, policy, task, sigmas, episodes, seed, plot, record, as_json)
+        return
+    sigma = check_number("--noise", sigmas[0], 0.0)
     result = test_policy(policy, task, episodes, seed, sigma)
     threshold = task.solve_threshold if math.isfinite(task.solve_threshold) else None
     summary: dict[str, Any] = {
@@ -74,6 +98,50 @@ def _test(
         "episodes": len(result.returns), "solved_share": result.solved_share,
         "solved": result.solved, "threshold": threshold, "noise": sigma, "seed": seed}
     _print(summary, f"{task.id}: {policy_path.name}", as_json)
+
+
+def _curve(path: Path, policy: Policy, task: TaskSpec, sigmas: list[float], episodes: int,
+           seed: int, plot: Path | None, record: bool, as_json: bool) -> None:
+    points = noise_curve(policy, task, sigmas, episodes, seed)
+    threshold = task.solve_threshold if math.isfinite(task.solve_threshold) else None
+    figure = noise_plot(plot or Path("noise.png"), points, f"{task.id}: {path.name}", threshold)
+    if record:
+        _record(path, policy, {"robustness": [p.to_json() for p in points]}, "noise", figure)
+    if as_json:
+        typer.echo(json.dumps({"noise": [p.to_json() for p in points], "seed": seed,
+                               "episodes": episodes, "plot": str(figure)}, allow_nan=False))
+        return
+    table = Table(title=f"{task.id}: {path.name} under observation noise")
+    for name in ("σ", "mean", "std", "solved share"):
+        table.add_column(name, justify="right")
+    for p in points:
+        share = "—" if p.solved_share is None else f"{p.solved_share:.2f}"
+        table.add_row(f"{p.sigma:g}", f"{p.mean:.4g}", f"{p.std:.4g}", share)
+    Console().print(table)
+    typer.echo(f"wrote {figure}")
+
+
+def _horizon(path: Path, policy: Policy, task: TaskSpec, steps: int, episodes: int, seed: int,
+             plot: Path | None, record: bool, as_json: bool) -> None:
+    result = horizon(policy, task, steps, episodes, seed)
+    figure = horizon_plot(plot or Path("horizon.png"), result, f"{task.id} for {steps} steps: "
+                                                               f"{path.name}")
+    summary = result.to_json()
+    if record:
+        _record(path, policy, {"horizon": summary}, "horizon", figure)
+    summary = {**summary, "seed": seed, "plot": str(figure)}
+    if as_json:
+        typer.echo(json.dumps(summary, allow_nan=False))
+        return
+    _print(summary, f"{task.id} for {steps} steps: {path.name}", False)
+
+
+def _record(path: Path, policy: Policy, metrics: dict[str, Any], kind: str,
+            figure: Path) -> None:
+    """Save the curve (and its figure's path) into the policy file, atomically."""
+    figures = dict(policy.metrics.get("figures") or {})
+    figures[kind] = str(figure)
+    replace(policy, metrics={**policy.metrics, **metrics, "figures": figures}).save(path)
 
 
 def register(app: typer.Typer) -> None:

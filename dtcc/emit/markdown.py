@@ -227,6 +227,33 @@ def _actions(policy: Policy, program: Program) -> dict[str, Any] | None:
     return {"header": header, "rows": rows}
 
 
+def _review(policy: Policy) -> dict[str, Any] | None:
+    """What the review tools recorded in the policy file (noise, horizon, rounding), if any."""
+    metrics, rounded = policy.metrics, policy.provenance.get("rounded") or []
+    figures = metrics.get("figures") or {}
+    noise = [[number(p["sigma"]), number(p["mean"]), number(p.get("std") or 0.0),
+              DASH if p.get("solved_share") is None else number(p["solved_share"])]
+             for p in metrics.get("robustness") or []]
+    long = metrics.get("horizon")
+    horizon = (f"over {long.get('episodes') or '?'} episodes of up to {long['steps']} steps, "
+               f"mean return {number(long['mean'])}"
+               + (f", worst {number(long['min'])}" if long.get("min") is not None else "")
+               if long else "")
+    rows = [[md(r.get("where") or DASH), _code(repr(float(r["from"]))),
+             _code(repr(float(r["to"])))] for r in rounded]
+    if not (noise or horizon or rows):
+        return None
+    return {"noise": noise, "noise_figure": _link(figures.get("noise")), "horizon": horizon,
+            "horizon_figure": _link(figures.get("horizon")), "rounded": rows}
+
+
+def _link(path: str | None) -> str:
+    """A figure's path as a Markdown link target (spaces and parentheses escaped)."""
+    if not path:
+        return ""
+    return path.replace(" ", "%20").replace("(", "%28").replace(")", "%29")
+
+
 def emit_markdown(policy: Policy, program: Program, name: str) -> dict[str, str]:
     """Render the rule sheet of ``program`` (resolved, from ``policy``) as ``{name}.md``.
 
@@ -247,6 +274,7 @@ def emit_markdown(policy: Policy, program: Program, name: str) -> dict[str, str]
         "footnote": any(not p.exact_else for p in phrases.values()),
         "mermaid": _mermaid(program),
         "provenance": _provenance(policy),
+        "review": _review(policy),
     }
     text = environment().get_template("markdown/rulesheet.md.j2").render(**context)
     return {f"{name}.md": text}

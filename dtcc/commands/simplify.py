@@ -10,6 +10,7 @@ from rich.table import Table
 
 from dtcc.errors import ConfigError
 from dtcc.policy import load
+from dtcc.review.rounding import round_policy
 from dtcc.scoring import policy_task
 from dtcc.simplify import Figures, Simplified, simplify, simplify_table
 from dtcc.validate import check_int
@@ -56,6 +57,9 @@ def _simplify(
     seed: int = typer.Option(0, "--seed", help="Seed of the test episode stream (>= 0)."),
     proof_only: bool = typer.Option(False, "--proof-only", help="Only the proven passes."),
     data: Path | None = typer.Option(None, "--data", help=_DATA_HELP),
+    rounded: bool = typer.Option(False, "--round", help="Then round every constant to the "
+                                 "shortest decimal that keeps every decision on the test "
+                                 "episodes' states (and the test score)."),
 ) -> None:
     """Simplify a policy: proven rewrites, then (unless --proof-only) visit pruning.
 
@@ -73,10 +77,18 @@ def _simplify(
     else:
         result = simplify(policy, policy_task(policy, "dtcc simplify"), episodes, seed,
                           proof_only)
-    result.policy.save(out)
     console = Console()
+    final = result.policy
+    if rounded:
+        if policy.program.task_kind == "tabular":
+            raise ConfigError("--round", "needs test episodes; tabular policies are not rounded")
+        final, lines = round_policy(final, policy_task(policy, "dtcc simplify"), episodes, seed)
+    final.save(out)
     console.print(report(result))
     console.print(removals(result), soft_wrap=True)
+    if rounded:
+        for line in lines:
+            console.print(line, soft_wrap=True)
     console.print(f"wrote {out}")
 
 

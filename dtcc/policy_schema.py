@@ -256,7 +256,8 @@ _NOISE_POINT = Object({"sigma": Number(0.0), "mean": _SCORE, "std": Number(0.0, 
 _HORIZON = Object({"steps": Integer(1), "mean": _SCORE, "std": Number(0.0, null=True),
                    "min": _SCORE, "episodes": _COUNT}, required=("steps", "mean"), null=True)
 _ROUNDED = Object({"from": Number(), "to": Number(), "where": Text()}, required=("from", "to"))
-_FIGURES = Object({"noise": Text(null=True), "horizon": Text(null=True)}, null=True)
+_FIGURES = Object({"noise": Text(null=True), "horizon": Text(null=True),
+                   "regions": Text(null=True)}, null=True)
 _METRICS = Object({
     "train_mean": _SCORE, "test_mean": _SCORE, "test_std": Number(0.0, null=True),
     "test_episodes": _COUNT, "solved": Boolean(null=True),

@@ -14,7 +14,9 @@ from rich.table import Table
 
 from dtcc.errors import ConfigError
 from dtcc.policy import Policy, load
+from dtcc.review.regions import chosen_inputs, regions_plot, used_inputs
 from dtcc.review.robustness import horizon, horizon_plot, noise_curve, noise_plot, parse_sigmas
+from dtcc.review.rounding import visited_states
 from dtcc.scoring import policy_task, test_policy
 from dtcc.tasks import TaskSpec
 from dtcc.validate import check_int, check_number
@@ -62,6 +64,11 @@ def _test(
                                        "steps (thesis Figures 3.11-3.12): a table and a PNG."),
     plot: Path | None = typer.Option(None, "--plot", help="Where the curve's PNG goes "
                                      "(default noise.png / horizon.png here)."),
+    regions: bool = typer.Option(False, "--regions", help="Plot the decision regions over "
+                                 "the tree's one or two inputs (or --inputs) with the test "
+                                 "episodes' states (default regions.png here)."),
+    inputs: str | None = typer.Option(None, "--inputs", help="The pair for --regions, e.g. "
+                                      "'theta,omega'; other inputs at the states' medians."),
     record: bool = typer.Option(False, "--record", help="Record the curve in POLICY, so its "
                                 "rule sheet shows it."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
@@ -83,6 +90,9 @@ def _test(
     if policy.program.task_kind == "tabular":
         raise ConfigError("dtcc test", f"{policy_path} is a tabular policy: give --data FILE")
     task = policy_task(policy)
+    if regions:
+        _regions(policy_path, policy, task, inputs, episodes, seed, plot, record)
+        return
     if horizon is not None:
         check_int("--horizon", horizon, 1)
         _horizon(policy_path, policy, task, horizon, episodes, seed, plot, record, as_json)
@@ -134,6 +144,20 @@ def _horizon(path: Path, policy: Policy, task: TaskSpec, steps: int, episodes: i
         typer.echo(json.dumps(summary, allow_nan=False))
         return
     _print(summary, f"{task.id} for {steps} steps: {path.name}", False)
+
+
+def _regions(path: Path, policy: Policy, task: TaskSpec, inputs: str | None, episodes: int,
+             seed: int, plot: Path | None, record: bool) -> None:
+    names = [n.strip() for n in inputs.split(",")] if inputs else None
+    chosen = chosen_inputs(policy, names)
+    states = visited_states(policy, task, episodes, seed, raw=True)
+    others = [policy.program.inputs[i].name for i in used_inputs(policy) if i not in chosen]
+    title = f"{task.id}: {path.name}" + (" (other inputs at their medians over the visited "
+                                         f"states: {', '.join(others)})" if others else "")
+    figure = regions_plot(plot or Path("regions.png"), policy, chosen, states, title)
+    if record:
+        _record(path, policy, {}, "regions", figure)
+    typer.echo(f"wrote {figure} ({len(states)} visited states)")
 
 
 def _record(path: Path, policy: Policy, metrics: dict[str, Any], kind: str,

@@ -241,10 +241,12 @@ def _review(policy: Policy) -> dict[str, Any] | None:
                if long else "")
     rows = [[md(r.get("where") or DASH), _code(repr(float(r["from"]))),
              _code(repr(float(r["to"])))] for r in rounded]
-    if not (noise or horizon or rows):
+    regions = _link(figures.get("regions"))
+    if not (noise or horizon or rows or regions):
         return None
     return {"noise": noise, "noise_figure": _link(figures.get("noise")), "horizon": horizon,
-            "horizon_figure": _link(figures.get("horizon")), "rounded": rows}
+            "horizon_figure": _link(figures.get("horizon")), "rounded": rows,
+            "regions": regions}
 
 
 def _link(path: str | None) -> str:

@@ -57,8 +57,12 @@ def significant(value: float) -> int:
     return max(len(mantissa.rstrip("0")) if "." in repr(value) else len(mantissa), 1)
 
 
-def visited_states(policy: Policy, task: TaskSpec, episodes: int, seed: int) -> list[State]:
-    """The tree inputs of every state the greedy test episodes visit (``dtcc test``'s seeds)."""
+def visited_states(policy: Policy, task: TaskSpec, episodes: int, seed: int,
+                   raw: bool = False) -> list[State]:
+    """Every state the greedy test episodes visit (``dtcc test``'s episode seeds).
+
+    States are the tree's inputs, or the raw observations with ``raw``.
+    """
     program = resolve(policy)
     seeds = episode_seeds(np.random.SeedSequence(seed, spawn_key=TEST_SPAWN_KEY), episodes,
                           "test")
@@ -69,9 +73,9 @@ def visited_states(policy: Policy, task: TaskSpec, episodes: int, seed: int) -> 
             obs, _ = env.reset(seed=env_seed)
             done = False
             while not done:
-                raw = [float(v) for v in obs]
-                found.add(features(program, raw))
-                answer = act(program, raw)
+                values = [float(v) for v in obs]
+                found.add(tuple(values) if raw else features(program, values))
+                answer = act(program, values)
                 action = np.asarray(answer) if isinstance(answer, tuple) else answer
                 obs, _, terminated, truncated, _ = env.step(action)
                 done = bool(terminated or truncated)

@@ -61,3 +61,17 @@ def test_sigma_lists_are_checked() -> None:
         with pytest.raises(ValueError):
             parse_sigmas(bad)
     assert main(["test", str(CARTPOLE), "--noise", "0,-0.1"]) == 2
+
+
+@pytest.mark.e2e
+def test_decision_regions_png_and_rule_sheet(policy: Path, tmp_path: Path,
+                                             capsys: pytest.CaptureFixture[str]) -> None:
+    figure = tmp_path / "regions.png"
+    # The tree reads all four inputs: a pair must be chosen.
+    assert main(["test", str(policy), "--regions", "--episodes", "2"]) == 2
+    assert main(["test", str(policy), "--regions", "--inputs", "theta,omega", "--episodes", "2",
+                 "--plot", str(figure), "--record"]) == 0
+    assert "visited states" in capsys.readouterr().out
+    assert figure.read_bytes().startswith(PNG)
+    sheet = render(load(policy), "markdown")["policy.md"]
+    assert f"![decision regions]({figure})" in sheet

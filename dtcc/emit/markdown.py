@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import re
+from pathlib import Path
 from typing import Any, Final
 
 from dtcc.emit.common import DASH, action_names, environment, metric_rows, stage_code, version
@@ -250,9 +251,10 @@ def _review(policy: Policy) -> dict[str, Any] | None:
 
 
 def _link(path: str | None) -> str:
-    """A figure's path as a Markdown link target (spaces and parentheses escaped)."""
+    """A figure's file name as a link target: the PNG is kept next to the rule sheet."""
     if not path:
         return ""
+    path = Path(path).name
     return path.replace(" ", "%20").replace("(", "%28").replace(")", "%29")
 
 

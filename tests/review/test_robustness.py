@@ -38,7 +38,7 @@ def test_noise_curve_table_png_and_rule_sheet(policy: Path, tmp_path: Path,
     assert data["noise"][0]["mean"] == plain["mean"]  # σ = 0 is the plain test
     assert data["noise"][1]["mean"] < plain["mean"]  # this tree is not robust to σ = 0.3
     sheet = render(load(policy), "markdown")["policy.md"]
-    assert "| 0.3 |" in sheet and f"]({figure})" in sheet
+    assert "| 0.3 |" in sheet and f"]({figure.name})" in sheet
 
 
 @pytest.mark.e2e
@@ -74,4 +74,4 @@ def test_decision_regions_png_and_rule_sheet(policy: Path, tmp_path: Path,
     assert "visited states" in capsys.readouterr().out
     assert figure.read_bytes().startswith(PNG)
     sheet = render(load(policy), "markdown")["policy.md"]
-    assert f"![decision regions]({figure})" in sheet
+    assert f"![decision regions]({figure.name})" in sheet

@@ -185,6 +185,8 @@ def bare_threshold(test: Compare) -> Compare | None:
     index = _monotone_var(test)
     if index is None:
         return None
+    if isinstance(test.left, Var) and isinstance(test.right, Const):
+        return test if test.right.value != 0.0 else Compare(test.op, test.left, Const(0.0))
 
     def passes(op: str, x: float) -> bool:
         values = [0.0] * (index + 1)
@@ -220,6 +222,7 @@ def _ray(index: int, op: str, passes: Callable[[str, float], bool]) -> Compare |
         above = math.nextafter(b, math.inf)
         if math.isfinite(above):
             options.append(Compare("<", var, Const(above)))
+    options = [Compare(c.op, var, Const(0.0)) if _value(c) == 0.0 else c for c in options]
     return min(options, key=lambda c: (len(repr(_value(c))), c.op not in (op, _FLIP[op])))
 
 

@@ -114,7 +114,7 @@ def _curve(path: Path, policy: Policy, task: TaskSpec, sigmas: list[float], epis
            seed: int, plot: Path | None, record: bool, as_json: bool) -> None:
     points = noise_curve(policy, task, sigmas, episodes, seed)
     threshold = task.solve_threshold if math.isfinite(task.solve_threshold) else None
-    figure = noise_plot(plot or Path("noise.png"), points, f"{task.id}: {path.name}", threshold)
+    figure = noise_plot(_target(plot, "noise.png"), points, f"{task.id}: {path.name}", threshold)
     if record:
         _record(path, policy, {"robustness": [p.to_json() for p in points]}, "noise", figure)
     if as_json:
@@ -134,7 +134,7 @@ def _curve(path: Path, policy: Policy, task: TaskSpec, sigmas: list[float], epis
 def _horizon(path: Path, policy: Policy, task: TaskSpec, steps: int, episodes: int, seed: int,
              plot: Path | None, record: bool, as_json: bool) -> None:
     result = horizon(policy, task, steps, episodes, seed)
-    figure = horizon_plot(plot or Path("horizon.png"), result, f"{task.id} for {steps} steps: "
+    figure = horizon_plot(_target(plot, "horizon.png"), result, f"{task.id} for {steps} steps: "
                                                                f"{path.name}")
     summary = result.to_json()
     if record:
@@ -154,10 +154,17 @@ def _regions(path: Path, policy: Policy, task: TaskSpec, inputs: str | None, epi
     others = [policy.program.inputs[i].name for i in used_inputs(policy) if i not in chosen]
     title = f"{task.id}: {path.name}" + (" (other inputs at their medians over the visited "
                                          f"states: {', '.join(others)})" if others else "")
-    figure = regions_plot(plot or Path("regions.png"), policy, chosen, states, title)
+    figure = regions_plot(_target(plot, "regions.png"), policy, chosen, states, title)
     if record:
         _record(path, policy, {}, "regions", figure)
     typer.echo(f"wrote {figure} ({len(states)} visited states)")
+
+
+def _target(plot: Path | None, default: str) -> Path:
+    """Where a PNG goes; its folder is made if missing (as ``compile --out-dir`` does)."""
+    target = plot or Path(default)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    return target
 
 
 def _record(path: Path, policy: Policy, metrics: dict[str, Any], kind: str,

@@ -44,12 +44,13 @@ from sympy.solvers.simplex import InfeasibleLPError, UnboundedLPError, linprog
 
 from dtcc.errors import IRError
 from dtcc.ir.interpret import test as evaluate_test
-from dtcc.ir.nodes import Compare, Leaf, Split, Tree
+from dtcc.ir.nodes import Compare, Const, Leaf, Split, Tree, Var
 from dtcc.ir.walk import expr_vars, number_leaves
 from dtcc.passes.floats import rounding_error
 from dtcc.passes.linear import Constraint, Linear, compare_form
 
-__all__ = ["NEGATION", "deadcode", "decide", "feasible", "holds_region", "learn", "witness"]
+__all__ = ["NEGATION", "deadcode", "decide", "feasible", "holds_region", "learn", "tighten",
+           "witness"]
 
 Box: TypeAlias = tuple[tuple[float, float], ...]
 Alternatives: TypeAlias = tuple[tuple[Constraint, ...], ...]
@@ -94,11 +95,40 @@ def _prune(node: Tree, path: tuple[Constraint, ...], box: Box) -> Tree:
                 return _prune(then, path, box)
             if verdict is False:
                 return _prune(other, path, box)
-            then_path = path + learn(test, test.op, box)
-            other_path = path + learn(test, NEGATION[test.op], box)
-            return Split(test, _prune(then, then_path, box), _prune(other, other_path, box))
+            then_box, other_box = tighten(box, test, test.op), tighten(box, test, NEGATION[test.op])
+            then_path = path + learn(test, test.op, then_box)
+            other_path = path + learn(test, NEGATION[test.op], other_box)
+            return Split(test, _prune(then, then_path, then_box),
+                         _prune(other, other_path, other_box))
         case _:
             raise TypeError(f"not a tree node: {type(node).__name__}")
+
+
+def tighten(box: Box, test: Compare, op: str) -> Box:
+    """``box`` narrowed by a bare ``x[i] op c`` that holds (closed ends: a superset).
+
+    Every observation on that side of the test lies in the narrower box, so rounding
+    margins computed over it hold there; other tests leave the box as it is.
+    """
+    match test:
+        case Compare(left=Var(index=i), right=Const(value=c)):
+            pass
+        case Compare(left=Const(value=c), right=Var(index=i)):
+            op = _MIRROR[op]
+        case _:
+            return box
+    if op == "!=":
+        return box
+    wide = box + ((-math.inf, math.inf),) * (i + 1 - len(box))
+    low, high = wide[i]
+    if op in ("<", "<=", "=="):
+        high = min(high, c)
+    if op in (">", ">=", "=="):
+        low = max(low, c)
+    return wide[:i] + ((low, high),) + wide[i + 1:]
+
+
+_MIRROR = {"<": ">", "<=": ">=", ">": "<", ">=": "<=", "==": "==", "!=": "!="}
 
 
 def _shift(form: Linear, amount: Fraction) -> Linear:

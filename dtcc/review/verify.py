@@ -27,7 +27,7 @@ import numpy as np
 from dtcc.ir.interpret import test as holds_at
 from dtcc.ir.nodes import Compare, Const, Leaf
 from dtcc.ir.walk import expr_vars
-from dtcc.passes.deadcode import NEGATION, feasible, learn, witness
+from dtcc.passes.deadcode import NEGATION, feasible, learn, tighten, witness
 from dtcc.passes.linear import Constraint
 from dtcc.policy import Policy
 from dtcc.review.conditions import Expectation, parse_assumption, parse_expectation
@@ -86,16 +86,23 @@ def verify(policy: Policy, assume: Sequence[str], expect: str, *, search: int = 
     view = subject(policy, box)
     conditions = [parse_assumption(text, view.program) for text in assume]
     expectation = parse_expectation(expect, view.program)
-    given = [row for test in conditions for row in learn(test, test.op, view.box)]
+    assumed = view.box
+    for test in conditions:
+        assumed = tighten(assumed, test, test.op)
     leaves = list(paths(view.program.tree, view.raw_tree))
     undecided = 0
     for leaf, steps in leaves:
         if expectation.holds(leaf):
             continue
-        rows = _path_rows(steps, view.box)
-        if rows is None or not feasible([*rows, *given], view.box):
+        region = assumed
+        for step in steps:
+            region = tighten(region, step.raw, step.raw.op if step.taken else
+                             NEGATION[step.raw.op])
+        given = [row for test in conditions for row in learn(test, test.op, region)]
+        rows = _path_rows(steps, region)
+        if rows is None or not feasible([*rows, *given], region):
             continue
-        found = _confirm_point(view, [*rows, *given], conditions, expectation)
+        found = _confirm_point(view, region, [*rows, *given], conditions, expectation)
         if found is not None:
             return _fails(view, found, len(leaves), confirm)
         undecided += 1
@@ -130,15 +137,16 @@ def _violates(view: Subject, obs: Sequence[float], conditions: Sequence[Compare]
     return not expectation.holds(view.leaf(obs))
 
 
-def _confirm_point(view: Subject, rows: Sequence[Constraint], conditions: Sequence[Compare],
+def _confirm_point(view: Subject, region: Box, rows: Sequence[Constraint],
+                   conditions: Sequence[Compare],
                    expectation: Expectation) -> tuple[float, ...] | None:
     """A double observation in the rows' region that really breaks the expectation."""
-    point = witness(rows, view.box)
+    point = witness(rows, region)
     if point is None:
         return None
-    centre = _rounded(point, view.box)
+    centre = _rounded(point, region)
     rng = np.random.default_rng(0)
-    for obs in _around(centre, view.box, rng):
+    for obs in _around(centre, region, rng):
         if _violates(view, obs, conditions, expectation):
             return obs
     return None

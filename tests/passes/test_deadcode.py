@@ -196,3 +196,14 @@ def test_linear_trees_keep_decision_a_few_ulps_from_each_hyperplane(
     for probe in hyperplane_points(tree, obs, BOX):
         if not near_threshold(probe, tree):
             _check(tree, pruned, probe)
+
+
+def test_bare_tests_on_the_path_bound_the_rounding_of_later_ones() -> None:
+    # x1 is unbounded, but the path keeps it in [-1, 1]: x0 + 2 x1 < 10 is then sure.
+    tree = parse("if x[1] > -1 then (if x[1] < 1 then (if dot([1, 2]) < 10 then action(0) "
+                 "else action(1)) else action(2)) else action(2)")
+    box = [(-1.0, 1.0)]
+    assert deadcode(tree, box) == parse(
+        "if x[1] > -1 then (if x[1] < 1 then action(0) else action(2)) else action(2)")
+    assert deadcode(parse("if dot([1, 2]) < 10 then action(0) else action(1)"), box) == \
+        parse("if dot([1, 2]) < 10 then action(0) else action(1)")

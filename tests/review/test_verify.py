@@ -133,3 +133,13 @@ def test_the_cross_check_fails_when_the_lp_is_wrong(monkeypatch: pytest.MonkeyPa
                         lambda rows, box: False)
     seen, wrong = cross_check(30, seed=1)
     assert wrong and seen["holds"] == 30
+
+
+def test_oblique_assumption_is_proven_within_bare_bounds() -> None:
+    # The bare assumptions bound ω, so the oblique one's rounding has a finite margin.
+    assume = ["theta + 0.5 * omega > 0.3", "theta > -0.01", "omega > -0.3", "omega < 5"]
+    assert verify(load(CARTPOLE), assume, "action == push_right").verdict == "holds"
+    # Without a bound on ω it is still sound: not "holds" unless proven.
+    loose = verify(load(CARTPOLE), ["theta + 0.5 * omega > 0.3"], "action == push_right",
+                   confirm=False)
+    assert loose.verdict == "fails"

@@ -45,13 +45,15 @@ def _verify(
     search: int = typer.Option(2000, "--search", help="Observations the fallback search "
                                "may try on paths the LP cannot decide."),
     seed: int = typer.Option(0, "--seed", help="Seed of the fallback search."),
+    scaled: bool = typer.Option(False, "--scaled", help="The assumptions read the feature "
+                                "stage's outputs (e.g. min-max scaled inputs), not raw ones."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
 ) -> int:
     """Prove (exit 0), refute with a confirmed counterexample (1), or say unknown (3)."""
     check_int("--search", search, 0)
     check_int("--seed", seed, 0)
     policy = load(policy_path)
-    result = verify(policy, assume, expect, search=search, seed=seed)
+    result = verify(policy, assume, expect, search=search, seed=seed, scaled=scaled)
     if as_json:
         typer.echo(json.dumps(result.to_json(), allow_nan=False))
     else:

@@ -37,7 +37,7 @@ from dtcc.ir.nodes import (
 from dtcc.ir.program import Program
 from dtcc.policy import Policy
 
-__all__ = ["Step", "Subject", "paths", "subject"]
+__all__ = ["Step", "Subject", "paths", "subject", "substitute"]
 
 Box = tuple[tuple[float, float], ...]
 

@@ -24,6 +24,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from dtcc.emit.common import stage_code
 from dtcc.ir.interpret import test as holds_at
 from dtcc.ir.nodes import Compare, Const, Leaf
 from dtcc.ir.walk import expr_vars
@@ -32,7 +33,7 @@ from dtcc.passes.linear import Constraint
 from dtcc.policy import Policy
 from dtcc.review.conditions import Expectation, parse_assumption, parse_expectation
 from dtcc.review.confirm import answers
-from dtcc.review.subject import Step, Subject, paths, subject
+from dtcc.review.subject import Step, Subject, paths, subject, substitute
 
 __all__ = ["Verdict", "verify"]
 
@@ -68,7 +69,7 @@ def _finite(value: float) -> float | None:
 
 def verify(policy: Policy, assume: Sequence[str], expect: str, *, search: int = 2000,
            seed: int = 0, confirm: bool = True,
-           box: Sequence[tuple[float, float]] | None = None) -> Verdict:
+           box: Sequence[tuple[float, float]] | None = None, scaled: bool = False) -> Verdict:
     """Decide ``expect`` for every observation in the enforced box satisfying ``assume``.
 
     Args:
@@ -79,12 +80,18 @@ def verify(policy: Policy, assume: Sequence[str], expect: str, *, search: int = 
         seed: seed of that search.
         confirm: also run the emitted Python and C on a counterexample.
         box: bounds of the raw inputs to prove within (default: the task's enforced ones).
+        scaled: the assumptions read the feature stage's outputs (min-max scaled inputs),
+            not the raw observation.
 
     Raises:
         DtccError: an assumption or the expectation does not parse for this policy.
     """
     view = subject(policy, box)
     conditions = [parse_assumption(text, view.program) for text in assume]
+    if scaled:
+        derived = stage_code(view.program).derived
+        conditions = [Compare(c.op, substitute(c.left, derived), substitute(c.right, derived))
+                      for c in conditions]
     expectation = parse_expectation(expect, view.program)
     assumed = view.box
     for test in conditions:

@@ -61,3 +61,21 @@ def test_regression_expectations() -> None:
                             task_kind="tabular"))
     assert verify(policy, ["a >= 0"], "value >= 2.5", confirm=False).verdict == "holds"
     assert verify(policy, [], "value > 0", confirm=False).verdict == "fails"
+
+
+def test_minmax_policy_with_raw_and_scaled_assumptions() -> None:
+    from dtcc.ir.program import Features
+    from dtcc.tasks import get_task, program_inputs
+
+    task = get_task("MountainCar-v0")
+    features = Features("minmax")
+    # n(velocity) > 0.5 is velocity > 0 in raw units (the scale is ±0.07).
+    tree = Split(Compare(">", Var(1), Const(0.5)), Leaf(0, Action(2)), Leaf(1, Action(0)))
+    policy = Policy(Program(program_inputs(task, features), tree,
+                            Outputs("discrete", task.actions), features, task_id=task.id))
+    assert verify(policy, ["velocity > 0.001"], "action == right",
+                  confirm=False).verdict == "holds"
+    assert verify(policy, ["velocity > 0.6"], "action == right", confirm=False,
+                  scaled=True).verdict == "holds"
+    assert verify(policy, ["velocity > 0.4"], "action == right", confirm=False,
+                  scaled=True).verdict == "fails"

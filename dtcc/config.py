@@ -110,11 +110,19 @@ class RunSettings:
     """Worker processes for fitness evaluation (1 = in this process)."""
     out: str = "runs/run"
     """Run directory (relative to the current directory)."""
+    scheduler: str | None = None
+    """Dask scheduler for the evaluations (``tcp://HOST:PORT``, or ``local``: a cluster of
+    ``workers`` processes here), read by ``dtcc evolve``; None = no Dask. Not part of a run's
+    identity: the same run may resume on another scheduler or none."""
 
     def __post_init__(self) -> None:
         check_int("run.seed", self.seed, low=0)
         check_int("run.generations", self.generations, low=0)
         check_int("run.workers", self.workers, low=1)
+        if self.scheduler is not None and self.scheduler != "local" \
+                and "://" not in self.scheduler:
+            raise ConfigError("run.scheduler", f'expected "local" or an address such as '
+                              f'"tcp://HOST:8786", got {self.scheduler!r}')
 
 
 @dataclass(frozen=True)

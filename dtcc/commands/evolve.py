@@ -20,6 +20,7 @@ from dtcc.evolve import evolve
 from dtcc.finish import finish
 from dtcc.ir import to_text
 from dtcc.run import RunDir
+from dtcc.run.executor import Scheduler, use_scheduler
 from dtcc.run.progress import ConsoleReporter
 from dtcc.tabular.cli import evolve_command, is_tabular_config
 from dtcc.workspace import grammar_for, task_for
@@ -47,6 +48,15 @@ def resolve_config(config: Path | None, grammar: str | None, env: str | None,
         stem = Path(grammar or "run").stem
         base = replace(base, run=replace(base.run, out=f"runs/{stem}-s{base.run.seed}"))
     return base
+
+
+def _scheduler(address: str | None, console: Console) -> Scheduler | None:
+    """Where evaluations go (None: here); the address is checked as ``[run] scheduler`` is."""
+    if address is None:
+        return None
+    replace(RunConfig().run, scheduler=address)  # one error line if it is not an address
+    return Scheduler(address, announce=lambda line: console.print(line, highlight=False,
+                                                                  soft_wrap=True))
 
 
 def _summary(console: Console, run_dir: RunDir, finished: Any) -> None:
@@ -81,6 +91,9 @@ def _evolve(
     force: bool = typer.Option(False, "--force", help="Start over in --out even if it holds "
                                "a run or other files (files of the same names are replaced)."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress display."),
+    scheduler: str | None = typer.Option(
+        None, "--scheduler", help="Evaluate on Dask: tcp://HOST:PORT of a scheduler, or "
+        "'local' for a LocalCluster of --workers processes (default: [run] scheduler)."),
 ) -> None:
     """Evolve a decision-tree policy (GE + Q-learning leaves; continuous: + UMDA_c actions).
 
@@ -91,17 +104,20 @@ def _evolve(
         if grammar is not None or env is not None or population is not None:
             raise ConfigError("dtcc evolve", "--grammar, --env and --population do not apply "
                               "to tabular configs (set them in the TOML)")
-        evolve_command(config, out, resume=resume, force=force, workers=workers, seed=seed,
-                       generations=generations, command=command,
-                       console=Console(quiet=quiet))
+        with use_scheduler(_scheduler(scheduler, Console(stderr=True, quiet=quiet))):
+            evolve_command(config, out, resume=resume, force=force, workers=workers,
+                           seed=seed, generations=generations, command=command,
+                           console=Console(quiet=quiet))
         return
     cfg = resolve_config(config, grammar, env, {"out": out, "seed": seed, "workers": workers,
                                                 "generations": generations,
                                                 "population": population})
     console = Console(stderr=True, quiet=quiet)
+    where = _scheduler(scheduler or cfg.run.scheduler, console)
+    cfg = replace(cfg, run=replace(cfg.run, scheduler=None))  # not part of the run's identity
     task = task_for(cfg)
     grammar_obj = grammar_for(cfg, task)
-    with RunDir(cfg.run.out) as run_dir:  # locked until the compiled outputs are written
+    with RunDir(cfg.run.out) as run_dir, use_scheduler(where):  # locked until outputs exist
         outcome = evolve(cfg, run_dir, resume=resume, force=force,
                          reporter=ConsoleReporter(console), grammar=grammar_obj)
         if not outcome.finished:

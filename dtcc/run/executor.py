@@ -1,11 +1,16 @@
-"""The Executor seam: where evaluations run (this process or local worker processes).
+"""The Executor seam: where evaluations run (this process, local worker processes, Dask).
 
 A run kind only ever calls ``make_executor(workers, factory, args)`` and
 ``map_jobs(executor, jobs)``. Each worker builds its heavy state (environment, tree cache,
 data table) once, through ``factory(*args)``, and keeps it for every job it is given; results
 come back in job order, so the outcome does not depend on the number of workers. Another
-engine plugs in by returning a ``concurrent.futures.Executor`` from ``make_executor``; no run
-kind changes.
+engine plugs in by returning a ``concurrent.futures.Executor`` from ``make_executor`` (a
+:class:`BatchExecutor` if it maps batches itself); no run kind changes.
+
+Where the jobs run is the caller's choice, not the run kind's: inside ``use_scheduler(address)``
+(what ``dtcc evolve --scheduler`` sets) ``make_executor`` returns a Dask executor
+(``dtcc.run.dask_executor``) instead of local processes, and the run's configuration, its
+fingerprint and its results stay what they are without it.
 
 Workers never outlive their run: each asks the kernel to kill it when its parent dies
 (``PR_SET_PDEATHSIG`` on Linux) and also watches its parent's pid, so a SIGKILLed ``dtcc
@@ -21,11 +26,16 @@ import signal
 import sys
 import threading
 import time
-from collections.abc import Callable, Iterable, Sequence
+from abc import abstractmethod
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import Executor, Future, ProcessPoolExecutor
+from contextlib import contextmanager
+from contextvars import ContextVar
+from dataclasses import dataclass
 from typing import Any, TypeVar
 
-__all__ = ["SerialExecutor", "make_executor", "map_jobs"]
+__all__ = ["BatchExecutor", "Scheduler", "SerialExecutor", "current_scheduler", "make_executor",
+           "map_jobs", "use_scheduler"]
 
 T = TypeVar("T")
 
@@ -101,10 +111,56 @@ class SerialExecutor(Executor):
         return future
 
 
+class BatchExecutor(Executor):
+    """An executor that batches, ships and gathers a generation's jobs itself (Dask)."""
+
+    @abstractmethod
+    def map_ordered(self, jobs: list[Any], on_result: Callable[[int], None] | None) -> list[Any]:
+        """Every job's result, in job order; ``on_result(n)`` as results arrive in order."""
+
+
+@dataclass(frozen=True)
+class Scheduler:
+    """Where a run's evaluations go: a Dask scheduler's address, or ``"local"``."""
+
+    address: str
+    """``tcp://HOST:PORT`` (or any address ``distributed.Client`` takes), or ``"local"`` for a
+    ``LocalCluster`` of ``workers`` processes on this machine, closed with the run."""
+    announce: Callable[[str], None] | None = None
+    """Told one line once connected (workers, dashboard address); None = silent."""
+
+
+_SCHEDULER: ContextVar[Scheduler | None] = ContextVar("dtcc_scheduler", default=None)
+
+
+@contextmanager
+def use_scheduler(scheduler: Scheduler | None) -> Iterator[None]:
+    """Within this block, ``make_executor`` sends jobs to ``scheduler`` (None: locally)."""
+    token = _SCHEDULER.set(scheduler)
+    try:
+        yield
+    finally:
+        _SCHEDULER.reset(token)
+
+
+def current_scheduler() -> Scheduler | None:
+    """The scheduler ``use_scheduler`` set for this context, if any."""
+    return _SCHEDULER.get()
+
+
 def make_executor(
     workers: int, factory: Callable[..., Callable[[Any], Any]], args: tuple[Any, ...]
 ) -> Executor:
-    """An executor whose workers each hold ``factory(*args)``, built once per process."""
+    """An executor whose workers each hold ``factory(*args)``, built once per process.
+
+    Inside ``use_scheduler`` it is a Dask executor; ``workers`` is then the size of a
+    ``"local"`` cluster (a remote cluster has the workers it has).
+    """
+    scheduler = _SCHEDULER.get()
+    if scheduler is not None:
+        from dtcc.run.dask_executor import DaskExecutor  # only runs on Dask import it
+
+        return DaskExecutor(scheduler, workers, factory, args)
     if workers <= 1:
         return SerialExecutor(factory, args)
     context = multiprocessing.get_context("spawn" if _threads_unsafe() else "fork")
@@ -128,6 +184,8 @@ def map_jobs(
 
     ``on_result(1)`` is called as each result arrives (in order), for progress displays.
     """
+    if isinstance(executor, BatchExecutor):
+        return executor.map_ordered(list(jobs), on_result)
     results = []
     if isinstance(executor, SerialExecutor):
         for job in jobs:

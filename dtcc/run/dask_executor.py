@@ -1,0 +1,207 @@
+"""The Dask executor: a run's evaluations on a ``dask.distributed`` cluster, same answers.
+
+What makes a cluster give the answers local processes give, and survive losing a machine:
+
+* **State once per worker.** The run's ``factory`` and its arguments travel once, in a
+  worker plugin registered under a name unique to this executor; every Dask worker (and every
+  worker that joins later, or replaces a killed one) receives it from the scheduler, and each
+  worker thread builds ``factory(*args)`` on its first batch and keeps it. A batch carries only
+  the plugin's name and its jobs. Closing the executor removes the plugin, which releases the
+  state (environments) on every worker.
+* **Batches in job order.** Jobs go out in a few batches per worker thread and come back in
+  job order; a job's result depends on the job alone (its seed is in it), so a batch that
+  Dask re-runs elsewhere after a worker died gives the same result.
+* **Loss of the scheduler** is one :class:`DtccError` naming it; the run's last checkpoint is
+  the generation before, and ``--resume`` continues from it on any executor.
+* ``"local"`` starts a ``LocalCluster`` (one single-threaded worker process per worker) that
+  is closed on every way out of the run. Its worker processes exit when this process dies
+  (Dask's nanny pipe), and ignore Ctrl-C, which belongs to this process.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import signal
+import threading
+import uuid
+from collections.abc import Callable
+from concurrent.futures import CancelledError, Future
+from typing import Any, TypeVar
+
+from dtcc.errors import DtccError
+from dtcc.run.executor import BatchExecutor, Scheduler
+
+try:
+    from distributed import Client, LocalCluster, WorkerPlugin
+    from distributed import Future as DaskFuture
+except ImportError as exc:  # the [dask] extra is optional
+    raise DtccError("--scheduler", "needs dask.distributed; install it with "
+                    "pip install 'dtcc[dask]'") from exc
+
+__all__ = ["BATCHES_PER_THREAD", "DaskExecutor"]
+
+T = TypeVar("T")
+Factory = Callable[..., Callable[[Any], Any]]
+
+BATCHES_PER_THREAD = 4
+"""Batches per worker thread and generation: few round trips through the scheduler (each
+costs milliseconds), enough to balance uneven evaluations and to lose little to a killed
+worker."""
+
+# On a Dask worker: the specs the plugins delivered, and the state each thread built from one.
+_SPECS: dict[str, tuple[Factory, tuple[Any, ...]]] = {}
+_BUILT: dict[tuple[str, int], Callable[[Any], Any]] = {}
+_LOCK = threading.Lock()
+
+
+class _Evaluators(WorkerPlugin):
+    """Delivers a run's factory to a worker; ``parent`` marks a LocalCluster of that pid."""
+
+    def __init__(self, name: str, factory: Factory, args: tuple[Any, ...],
+                 parent: int | None) -> None:
+        self.name = name
+        self.factory = factory
+        self.args = args
+        self.parent = parent
+
+    def setup(self, worker: Any) -> None:
+        """Keep the spec; in a LocalCluster's worker, leave Ctrl-C to the run's process."""
+        if self.parent is not None and os.getppid() == self.parent:
+            try:
+                signal.signal(signal.SIGINT, signal.SIG_IGN)
+            except ValueError:  # not the main thread of the worker process
+                pass
+        with _LOCK:
+            _SPECS[self.name] = (self.factory, self.args)
+
+    def teardown(self, worker: Any) -> None:
+        """Forget the spec and release what every thread built from it."""
+        with _LOCK:
+            _SPECS.pop(self.name, None)
+            built = [key for key in _BUILT if key[0] == self.name]
+            states = [_BUILT.pop(key) for key in built]
+        for state in states:
+            close = getattr(state, "close", None)
+            if callable(close):
+                close()
+
+
+def _state(name: str) -> Callable[[Any], Any]:
+    key = (name, threading.get_ident())
+    with _LOCK:
+        state = _BUILT.get(key)
+        spec = _SPECS.get(name)
+    if state is not None:
+        return state
+    if spec is None:
+        raise RuntimeError(f"dtcc: worker has no plugin {name} (was the run closed?)")
+    factory, args = spec
+    state = factory(*args)
+    with _LOCK:
+        _BUILT[key] = state
+    return state
+
+
+def _run_batch(name: str, jobs: list[Any]) -> list[Any]:
+    """Run on a Dask worker: this thread's state for the run, applied to each job."""
+    state = _state(name)
+    return [state(job) for job in jobs]
+
+
+class DaskExecutor(BatchExecutor):
+    """A run's executor on a Dask cluster (a scheduler's address, or ``"local"``)."""
+
+    def __init__(self, scheduler: Scheduler, workers: int, factory: Factory,
+                 args: tuple[Any, ...]) -> None:
+        self.address = scheduler.address
+        self._name = f"dtcc-{uuid.uuid4().hex}"
+        self._batch = 0
+        self._cluster: LocalCluster | None = None
+        try:
+            self._client = self._connect(scheduler.address, workers)
+            self._client.register_plugin(
+                _Evaluators(self._name, factory, args,
+                            os.getpid() if self._cluster is not None else None),
+                name=self._name)
+        except BaseException:
+            self._close_cluster()
+            raise
+        if scheduler.announce is not None:
+            scheduler.announce(self._describe())
+
+    def _connect(self, address: str, workers: int) -> Client:
+        if address == "local":
+            self._cluster = LocalCluster(n_workers=max(workers, 1), threads_per_worker=1,
+                                         processes=True, dashboard_address=":0",
+                                         silence_logs=logging.ERROR)
+            return Client(self._cluster, set_as_default=False)
+        try:
+            return Client(address, timeout="20s", set_as_default=False)
+        except (OSError, TimeoutError) as exc:
+            raise DtccError(address, f"cannot reach the Dask scheduler ({exc})") from None
+
+    def _describe(self) -> str:
+        info = self._client.scheduler_info()
+        where = "LocalCluster" if self._cluster is not None else "Dask scheduler"
+        return (f"{where} {info.get('address', self.address)}: {len(info.get('workers', {}))} "
+                f"workers, {self._threads()} threads; dashboard {self._client.dashboard_link}")
+
+    def _threads(self) -> int:
+        return sum(self._client.nthreads().values())
+
+    def map_ordered(self, jobs: list[Any], on_result: Callable[[int], None] | None) -> list[Any]:
+        """Send the jobs in batches, gather them in order; one error if the scheduler goes."""
+        size = max(1, -(-len(jobs) // (BATCHES_PER_THREAD * max(self._threads(), 1))))
+        self._batch += 1
+        results: list[Any] = []
+        try:
+            futures = [self._client.submit(_run_batch, self._name, jobs[i:i + size],
+                                           key=f"{self._name}-{self._batch}-{i}", pure=False)
+                       for i in range(0, len(jobs), size)]
+            for future in futures:
+                done: list[Any] = future.result()
+                results.extend(done)
+                if on_result is not None:
+                    on_result(len(done))
+        except (CancelledError, OSError) as exc:
+            if self._client.status == "running":
+                raise
+            raise DtccError(self.address, "lost the Dask scheduler in the middle of a "
+                            "generation; the run directory keeps the last finished "
+                            "generation's checkpoint: continue with --resume (with the "
+                            "scheduler back, or without --scheduler)") from exc
+        return results
+
+    def submit(self, fn: Callable[..., T], /, *args: Any, **kwargs: Any) -> Future[T]:
+        """Run ``fn(*args, **kwargs)`` on some worker (no run state); a plain future."""
+        remote: DaskFuture[T] = self._client.submit(fn, *args, pure=False, **kwargs)
+        future: Future[T] = Future()
+
+        def settle(done: DaskFuture[T]) -> None:
+            try:
+                future.set_result(done.result())
+            except BaseException as exc:  # the caller sees it from future.result()
+                future.set_exception(exc)
+
+        remote.add_done_callback(settle)
+        return future
+
+    def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
+        """Release the workers' state, disconnect, and close a cluster this run started."""
+        try:
+            if self._client.status == "running":
+                self._client.unregister_worker_plugin(self._name)
+        except Exception:  # noqa: BLE001 - a lost scheduler has nothing left to release
+            pass
+        finally:
+            try:
+                self._client.close(timeout=5)
+            except Exception:  # noqa: BLE001
+                pass
+            self._close_cluster()
+
+    def _close_cluster(self) -> None:
+        if self._cluster is not None:
+            cluster, self._cluster = self._cluster, None
+            cluster.close(timeout=10)

@@ -24,6 +24,7 @@ import logging
 import os
 import signal
 import threading
+import time
 import uuid
 from collections.abc import Callable
 from concurrent.futures import CancelledError, Future
@@ -87,6 +88,20 @@ class _Evaluators(WorkerPlugin):
                 close()
 
 
+def _mute(prefix: str) -> dict[str, int]:
+    """Silence ``prefix`` and its child loggers (each has its own level); their old levels."""
+    names = [prefix, *(n for n in logging.root.manager.loggerDict if n.startswith(prefix + "."))]
+    levels = {name: logging.getLogger(name).level for name in names}
+    for name in names:
+        logging.getLogger(name).setLevel(logging.CRITICAL)
+    return levels
+
+
+def _restore(levels: dict[str, int]) -> None:
+    for name, level in levels.items():
+        logging.getLogger(name).setLevel(level)
+
+
 def _state(name: str) -> Callable[[Any], Any]:
     key = (name, threading.get_ident())
     with _LOCK:
@@ -118,6 +133,10 @@ class DaskExecutor(BatchExecutor):
         self._name = f"dtcc-{uuid.uuid4().hex}"
         self._batch = 0
         self._cluster: LocalCluster | None = None
+        # Dask logs a lost connection or a restarted worker as tracebacks on stderr, over the
+        # progress display; the run reports what matters itself (one line), so they are muted
+        # while it runs.
+        self._levels = _mute("distributed")
         try:
             self._client = self._connect(scheduler.address, workers)
             self._client.register_plugin(
@@ -126,7 +145,10 @@ class DaskExecutor(BatchExecutor):
                 name=self._name)
         except BaseException:
             self._close_cluster()
+            _restore(self._levels)
             raise
+        self.scheduler_address: str = self._client.scheduler.address
+        """The scheduler's own address (a LocalCluster's ``tcp://127.0.0.1:…``)."""
         if scheduler.announce is not None:
             scheduler.announce(self._describe())
 
@@ -134,44 +156,58 @@ class DaskExecutor(BatchExecutor):
         if address == "local":
             self._cluster = LocalCluster(n_workers=max(workers, 1), threads_per_worker=1,
                                          processes=True, dashboard_address=":0",
-                                         silence_logs=logging.ERROR)
+                                         silence_logs=logging.CRITICAL)
             return Client(self._cluster, set_as_default=False)
         try:
-            return Client(address, timeout="20s", set_as_default=False)
+            return Client(address, timeout="10s", set_as_default=False)
         except (OSError, TimeoutError) as exc:
             raise DtccError(address, f"cannot reach the Dask scheduler ({exc})") from None
 
     def _describe(self) -> str:
         info = self._client.scheduler_info()
         where = "LocalCluster" if self._cluster is not None else "Dask scheduler"
+        board = (f"dashboard {self._client.dashboard_link}"
+                 if "dashboard" in info.get("services", {}) else "no dashboard")
         return (f"{where} {info.get('address', self.address)}: {len(info.get('workers', {}))} "
-                f"workers, {self._threads()} threads; dashboard {self._client.dashboard_link}")
+                f"workers, {self._threads()} threads; {board}")
 
     def _threads(self) -> int:
         return sum(self._client.nthreads().values())
 
     def map_ordered(self, jobs: list[Any], on_result: Callable[[int], None] | None) -> list[Any]:
         """Send the jobs in batches, gather them in order; one error if the scheduler goes."""
-        size = max(1, -(-len(jobs) // (BATCHES_PER_THREAD * max(self._threads(), 1))))
         self._batch += 1
         results: list[Any] = []
         try:
+            size = max(1, -(-len(jobs) // (BATCHES_PER_THREAD * max(self._threads(), 1))))
             futures = [self._client.submit(_run_batch, self._name, jobs[i:i + size],
                                            key=f"{self._name}-{self._batch}-{i}", pure=False)
                        for i in range(0, len(jobs), size)]
             for future in futures:
-                done: list[Any] = future.result()
+                done = self._result(future)
                 results.extend(done)
                 if on_result is not None:
                     on_result(len(done))
         except (CancelledError, OSError) as exc:
             if self._client.status == "running":
                 raise
-            raise DtccError(self.address, "lost the Dask scheduler in the middle of a "
-                            "generation; the run directory keeps the last finished "
-                            "generation's checkpoint: continue with --resume (with the "
-                            "scheduler back, or without --scheduler)") from exc
+            raise self._lost() from exc
         return results
+
+    def _result(self, future: DaskFuture[list[Any]]) -> list[Any]:
+        # Waiting here rather than in ``future.result()`` notices a lost scheduler at once:
+        # the client would otherwise try to reconnect for its whole timeout first.
+        while not future.done():
+            if self._client.status != "running":
+                raise self._lost()
+            time.sleep(0.005)
+        return future.result()
+
+    def _lost(self) -> DtccError:
+        return DtccError(self.address, "lost the Dask scheduler in the middle of a generation; "
+                         "the run directory keeps the last finished generation's checkpoint: "
+                         "continue with --resume (with the scheduler back, or without "
+                         "--scheduler)")
 
     def submit(self, fn: Callable[..., T], /, *args: Any, **kwargs: Any) -> Future[T]:
         """Run ``fn(*args, **kwargs)`` on some worker (no run state); a plain future."""
@@ -200,6 +236,7 @@ class DaskExecutor(BatchExecutor):
             except Exception:  # noqa: BLE001
                 pass
             self._close_cluster()
+            _restore(self._levels)
 
     def _close_cluster(self) -> None:
         if self._cluster is not None:

@@ -147,7 +147,7 @@ class DaskExecutor(BatchExecutor):
             self._close_cluster()
             _restore(self._levels)
             raise
-        self.scheduler_address: str = self._client.scheduler.address
+        self.scheduler_address = str(self._client.scheduler_info().get("address", self.address))
         """The scheduler's own address (a LocalCluster's ``tcp://127.0.0.1:…``)."""
         if scheduler.announce is not None:
             scheduler.announce(self._describe())

@@ -21,6 +21,7 @@ What makes a cluster give the answers local processes give, and survive losing a
 from __future__ import annotations
 
 import logging
+import math
 import os
 import signal
 import threading
@@ -40,15 +41,18 @@ except ImportError as exc:  # the [dask] extra is optional
     raise DtccError("--scheduler", "needs dask.distributed; install it with "
                     "pip install 'dtcc[dask]'") from exc
 
-__all__ = ["BATCHES_PER_THREAD", "DaskExecutor"]
+__all__ = ["BATCHES_PER_THREAD", "BATCH_SECONDS", "DaskExecutor", "batch_size"]
 
 T = TypeVar("T")
 Factory = Callable[..., Callable[[Any], Any]]
 
-BATCHES_PER_THREAD = 4
-"""Batches per worker thread and generation: few round trips through the scheduler (each
-costs milliseconds), enough to balance uneven evaluations and to lose little to a killed
-worker."""
+BATCHES_PER_THREAD = (2, 16)
+"""Fewest and most batches per worker thread in a generation: enough to balance uneven
+evaluations and to lose little to a killed worker, few enough that the scheduler's round
+trip (milliseconds) stays small against the work."""
+
+BATCH_SECONDS = 0.2
+"""Work a batch should carry at least, judged from the previous generation's cost per job."""
 
 # On a Dask worker: the specs the plugins delivered, and the state each thread built from one.
 _SPECS: dict[str, tuple[Factory, tuple[Any, ...]]] = {}
@@ -124,6 +128,17 @@ def _run_batch(name: str, jobs: list[Any]) -> list[Any]:
     return [state(job) for job in jobs]
 
 
+def batch_size(jobs: int, threads: int, seconds_per_job: float | None) -> int:
+    """Jobs per batch: at least ``BATCH_SECONDS`` of work, within ``BATCHES_PER_THREAD``."""
+    fewest, most = BATCHES_PER_THREAD
+    small = -(-jobs // (most * threads))
+    large = max(1, -(-jobs // (fewest * threads)))
+    if seconds_per_job is None:  # first generation: the cost is not known yet
+        return max(1, -(-jobs // (4 * threads)))
+    enough = math.ceil(BATCH_SECONDS / max(seconds_per_job, 1e-9))
+    return max(1, min(large, max(small, enough)))
+
+
 class DaskExecutor(BatchExecutor):
     """A run's executor on a Dask cluster (a scheduler's address, or ``"local"``)."""
 
@@ -132,6 +147,7 @@ class DaskExecutor(BatchExecutor):
         self.address = scheduler.address
         self._name = f"dtcc-{uuid.uuid4().hex}"
         self._batch = 0
+        self._cost: float | None = None  # thread-seconds per job in the last generation
         self._cluster: LocalCluster | None = None
         # Dask logs a lost connection or a restarted worker as tracebacks on stderr, over the
         # progress display; the run reports what matters itself (one line), so they are muted
@@ -139,10 +155,8 @@ class DaskExecutor(BatchExecutor):
         self._levels = _mute("distributed")
         try:
             self._client = self._connect(scheduler.address, workers)
-            self._client.register_plugin(
-                _Evaluators(self._name, factory, args,
-                            os.getpid() if self._cluster is not None else None),
-                name=self._name)
+            self._install(_Evaluators(self._name, factory, args,
+                                      os.getpid() if self._cluster is not None else None))
         except BaseException:
             self._close_cluster()
             _restore(self._levels)
@@ -163,6 +177,14 @@ class DaskExecutor(BatchExecutor):
         except (OSError, TimeoutError) as exc:
             raise DtccError(address, f"cannot reach the Dask scheduler ({exc})") from None
 
+    def _install(self, plugin: _Evaluators) -> None:
+        try:
+            self._client.register_plugin(plugin, name=self._name)
+        except (ImportError, AttributeError, TypeError, ValueError, RuntimeError) as exc:
+            self._client.close()
+            raise DtccError(self.address, f"a Dask worker cannot hold dtcc's evaluator ({exc}); "
+                            "every worker needs the same dtcc and Python installed") from None
+
     def _describe(self) -> str:
         info = self._client.scheduler_info()
         where = "LocalCluster" if self._cluster is not None else "Dask scheduler"
@@ -178,8 +200,10 @@ class DaskExecutor(BatchExecutor):
         """Send the jobs in batches, gather them in order; one error if the scheduler goes."""
         self._batch += 1
         results: list[Any] = []
+        started = time.monotonic()
         try:
-            size = max(1, -(-len(jobs) // (BATCHES_PER_THREAD * max(self._threads(), 1))))
+            threads = max(self._threads(), 1)
+            size = batch_size(len(jobs), threads, self._cost)
             futures = [self._client.submit(_run_batch, self._name, jobs[i:i + size],
                                            key=f"{self._name}-{self._batch}-{i}", pure=False)
                        for i in range(0, len(jobs), size)]
@@ -192,6 +216,8 @@ class DaskExecutor(BatchExecutor):
             if self._client.status == "running":
                 raise
             raise self._lost() from exc
+        if jobs:
+            self._cost = (time.monotonic() - started) * threads / len(jobs)
         return results
 
     def _result(self, future: DaskFuture[list[Any]]) -> list[Any]:

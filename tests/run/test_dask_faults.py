@@ -140,3 +140,25 @@ def test_lost_scheduler_is_one_line_and_resume_ends_as_uninterrupted(tmp_path: P
     assert main(["evolve", str(config), "--resume", "--generations", str(done + 1),
                  "--quiet"]) == 0  # locally, without --scheduler
     assert final_state(tmp_path / "run") == final_state(_reference(tmp_path, done + 1))
+
+
+@pytest.mark.slow
+def test_ctrl_c_to_the_terminal_finishes_the_generation_and_closes_the_cluster(
+        tmp_path: Path) -> None:
+    # A terminal's Ctrl-C reaches every process of its group, the workers included.
+    config = tiny_cartpole(tmp_path / "c.toml", tmp_path / "run", n_p=16, generations=200,
+                           workers=2)
+    proc = subprocess.Popen([sys.executable, "-m", "dtcc.cli", "evolve", str(config),
+                             "--scheduler", "local"], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    _logged(tmp_path / "run" / "checkpoint.json", proc)
+    workers = _descendants(proc.pid)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "--resume" in err and "Traceback" not in err
+    assert not [pid for pid in workers if _alive(pid)]
+    done = len(json.loads((tmp_path / "run" / "checkpoint.json").read_text())["log"])
+    assert main(["evolve", str(config), "--resume", "--generations", str(done),
+                 "--quiet"]) == 0
+    assert final_state(tmp_path / "run") == final_state(_reference(tmp_path, done))

@@ -20,8 +20,8 @@ from dtcc.evolve import evolve
 from dtcc.finish import finish
 from dtcc.ir import to_text
 from dtcc.run import RunDir
-from dtcc.run.executor import Scheduler, use_scheduler
 from dtcc.run.progress import ConsoleReporter
+from dtcc.run.scheduler import Scheduler, use_scheduler
 from dtcc.tabular.cli import evolve_command, is_tabular_config
 from dtcc.workspace import grammar_for, task_for
 

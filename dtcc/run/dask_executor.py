@@ -32,7 +32,7 @@ from concurrent.futures import CancelledError, Future
 from typing import Any, TypeVar
 
 from dtcc.errors import DtccError
-from dtcc.run.executor import BatchExecutor, Scheduler
+from dtcc.run.scheduler import BatchExecutor, Scheduler
 
 try:
     from distributed import Client, LocalCluster, WorkerPlugin

@@ -26,13 +26,11 @@ import signal
 import sys
 import threading
 import time
-from abc import abstractmethod
-from collections.abc import Callable, Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import Executor, Future, ProcessPoolExecutor
-from contextlib import contextmanager
-from contextvars import ContextVar
-from dataclasses import dataclass
 from typing import Any, TypeVar
+
+from dtcc.run.scheduler import BatchExecutor, Scheduler, current_scheduler, use_scheduler
 
 __all__ = ["BatchExecutor", "Scheduler", "SerialExecutor", "current_scheduler", "make_executor",
            "map_jobs", "use_scheduler"]
@@ -111,43 +109,6 @@ class SerialExecutor(Executor):
         return future
 
 
-class BatchExecutor(Executor):
-    """An executor that batches, ships and gathers a generation's jobs itself (Dask)."""
-
-    @abstractmethod
-    def map_ordered(self, jobs: list[Any], on_result: Callable[[int], None] | None) -> list[Any]:
-        """Every job's result, in job order; ``on_result(n)`` as results arrive in order."""
-
-
-@dataclass(frozen=True)
-class Scheduler:
-    """Where a run's evaluations go: a Dask scheduler's address, or ``"local"``."""
-
-    address: str
-    """``tcp://HOST:PORT`` (or any address ``distributed.Client`` takes), or ``"local"`` for a
-    ``LocalCluster`` of ``workers`` processes on this machine, closed with the run."""
-    announce: Callable[[str], None] | None = None
-    """Told one line once connected (workers, dashboard address); None = silent."""
-
-
-_SCHEDULER: ContextVar[Scheduler | None] = ContextVar("dtcc_scheduler", default=None)
-
-
-@contextmanager
-def use_scheduler(scheduler: Scheduler | None) -> Iterator[None]:
-    """Within this block, ``make_executor`` sends jobs to ``scheduler`` (None: locally)."""
-    token = _SCHEDULER.set(scheduler)
-    try:
-        yield
-    finally:
-        _SCHEDULER.reset(token)
-
-
-def current_scheduler() -> Scheduler | None:
-    """The scheduler ``use_scheduler`` set for this context, if any."""
-    return _SCHEDULER.get()
-
-
 def make_executor(
     workers: int, factory: Callable[..., Callable[[Any], Any]], args: tuple[Any, ...]
 ) -> Executor:
@@ -156,7 +117,7 @@ def make_executor(
     Inside ``use_scheduler`` it is a Dask executor; ``workers`` is then the size of a
     ``"local"`` cluster (a remote cluster has the workers it has).
     """
-    scheduler = _SCHEDULER.get()
+    scheduler = current_scheduler()
     if scheduler is not None:
         from dtcc.run.dask_executor import DaskExecutor  # only runs on Dask import it
 

@@ -25,7 +25,7 @@ from dtcc.episodic import FitnessWorker, Job
 from dtcc.evolve import evolve
 from dtcc.run import Reporter, RunDir, SerialExecutor, map_jobs
 from dtcc.run.dask_executor import DaskExecutor
-from dtcc.run.executor import Scheduler, use_scheduler
+from dtcc.run.scheduler import Scheduler, use_scheduler
 from dtcc.tabular import evolve_tabular
 from dtcc.workspace import grammar_for, task_for
 from tests.coevo.test_loop import _config as coevo_config

@@ -223,10 +223,11 @@ class DaskExecutor(BatchExecutor):
     def _result(self, future: DaskFuture[list[Any]]) -> list[Any]:
         # Waiting here rather than in ``future.result()`` notices a lost scheduler at once:
         # the client would otherwise try to reconnect for its whole timeout first.
-        while not future.done():
+        ready = threading.Event()
+        future.add_done_callback(lambda _: ready.set())
+        while not ready.wait(0.25):
             if self._client.status != "running":
                 raise self._lost()
-            time.sleep(0.005)
         return future.result()
 
     def _lost(self) -> DtccError:

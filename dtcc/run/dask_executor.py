@@ -35,13 +35,14 @@ from dtcc.errors import DtccError
 from dtcc.run.scheduler import BatchExecutor, Scheduler
 
 try:
+    import dask
     from distributed import Client, LocalCluster, WorkerPlugin
     from distributed import Future as DaskFuture
 except ImportError as exc:  # the [dask] extra is optional
     raise DtccError("--scheduler", "needs dask.distributed; install it with "
                     "pip install 'dtcc[dask]'") from exc
 
-__all__ = ["BATCHES_PER_THREAD", "BATCH_SECONDS", "DaskExecutor", "batch_size"]
+__all__ = ["BATCHES_PER_THREAD", "BATCH_SECONDS", "QUIET", "DaskExecutor", "batch_size"]
 
 T = TypeVar("T")
 Factory = Callable[..., Callable[[Any], Any]]
@@ -53,6 +54,14 @@ trip (milliseconds) stays small against the work."""
 
 BATCH_SECONDS = 0.2
 """Work a batch should carry at least, judged from the previous generation's cost per job."""
+
+QUIET = {"distributed.worker.profile.enabled": False,
+         "distributed.admin.tick.interval": "500ms",
+         "distributed.worker.memory.monitor-interval": "1s",
+         "distributed.admin.system-monitor.interval": "2s"}
+"""Dask settings of a LocalCluster that dtcc starts. By default each worker samples its
+running task's stack every 10 ms and every process wakes every 20-100 ms to check on itself:
+measured idle, 14 % of one core for a 2-worker cluster, against 2.4 % with these."""
 
 # On a Dask worker: the specs the plugins delivered, and the state each thread built from one.
 _SPECS: dict[str, tuple[Factory, tuple[Any, ...]]] = {}
@@ -133,8 +142,8 @@ def batch_size(jobs: int, threads: int, seconds_per_job: float | None) -> int:
     fewest, most = BATCHES_PER_THREAD
     small = -(-jobs // (most * threads))
     large = max(1, -(-jobs // (fewest * threads)))
-    if seconds_per_job is None:  # first generation: the cost is not known yet
-        return max(1, -(-jobs // (4 * threads)))
+    if seconds_per_job is None:  # first generation: the cost is unknown, balance most
+        return max(1, small)
     enough = math.ceil(BATCH_SECONDS / max(seconds_per_job, 1e-9))
     return max(1, min(large, max(small, enough)))
 
@@ -168,10 +177,11 @@ class DaskExecutor(BatchExecutor):
 
     def _connect(self, address: str, workers: int) -> Client:
         if address == "local":
-            self._cluster = LocalCluster(n_workers=max(workers, 1), threads_per_worker=1,
-                                         processes=True, dashboard_address=":0",
-                                         silence_logs=logging.CRITICAL)
-            return Client(self._cluster, set_as_default=False)
+            with dask.config.set(QUIET):  # read as the cluster starts; workers inherit it
+                self._cluster = LocalCluster(n_workers=max(workers, 1), threads_per_worker=1,
+                                             processes=True, dashboard_address=":0",
+                                             silence_logs=logging.CRITICAL)
+                return Client(self._cluster, set_as_default=False)
         try:
             return Client(address, timeout="10s", set_as_default=False)
         except (OSError, TimeoutError) as exc:
@@ -213,8 +223,8 @@ class DaskExecutor(BatchExecutor):
                 if on_result is not None:
                     on_result(len(done))
         except (CancelledError, OSError) as exc:
-            if self._client.status == "running":
-                raise
+            if not self._gone():
+                raise  # a job's own error, or a cancelled batch: not the scheduler's
             raise self._lost() from exc
         if jobs:
             self._cost = (time.monotonic() - started) * threads / len(jobs)
@@ -229,6 +239,13 @@ class DaskExecutor(BatchExecutor):
             if self._client.status != "running":
                 raise self._lost()
         return future.result()
+
+    def _gone(self, patience: float = 2.0) -> bool:
+        """Whether the scheduler connection is lost; a call may fail before the client knows."""
+        deadline = time.monotonic() + patience
+        while self._client.status == "running" and time.monotonic() < deadline:
+            time.sleep(0.05)
+        return self._client.status != "running"
 
     def _lost(self) -> DtccError:
         return DtccError(self.address, "lost the Dask scheduler in the middle of a generation; "

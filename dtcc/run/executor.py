@@ -7,14 +7,16 @@ come back in job order, so the outcome does not depend on the number of workers.
 engine plugs in by returning a ``concurrent.futures.Executor`` from ``make_executor`` (a
 :class:`BatchExecutor` if it maps batches itself); no run kind changes.
 
-Where the jobs run is the caller's choice, not the run kind's: inside ``use_scheduler(address)``
-(what ``dtcc evolve --scheduler`` sets) ``make_executor`` returns a Dask executor
-(``dtcc.run.dask_executor``) instead of local processes, and the run's configuration, its
-fingerprint and its results stay what they are without it.
+Where the jobs run is the caller's choice, not the run kind's: inside
+``use_scheduler(Scheduler(address))`` (what ``dtcc evolve --scheduler`` sets) ``make_executor``
+returns a Dask executor (``dtcc.run.dask_executor``) instead of local processes, and the run's
+configuration, its fingerprint and its results stay what they are without it.
 
 Workers never outlive their run: each asks the kernel to kill it when its parent dies
 (``PR_SET_PDEATHSIG`` on Linux) and also watches its parent's pid, so a SIGKILLed ``dtcc
-evolve`` leaves no idle processes behind (and no worker keeps the run directory's lock).
+evolve`` leaves no idle processes behind (and no worker keeps the run directory's lock). The
+worker processes of a ``LocalCluster`` that dtcc starts exit on their own when it dies (Dask's
+nanny pipe) and the cluster is closed with the executor.
 """
 
 from __future__ import annotations

@@ -103,14 +103,14 @@ def test_tabular_on_dask_is_the_serial_run(tmp_path: Path, cluster: Client) -> N
 
 
 class _KillOneWorker(Reporter):
-    """SIGKILLs a worker process that is running a batch, once, in generation ``when``."""
+    """SIGKILLs a worker process that is running a batch, once, from generation 1 on."""
 
-    def __init__(self, client: Client, when: int) -> None:
-        self.client, self.when, self.generations = client, when, 0
+    def __init__(self, client: Client) -> None:
+        self.client, self.generations = client, 0
         self.killed: tuple[str, int, list[str]] | None = None
 
     def evaluated(self, count: int) -> None:
-        if self.killed is not None or self.generations != self.when:
+        if self.killed is not None or self.generations < 1:
             return
         busy = {w: list(keys) for w, keys in self.client.processing().items() if keys}
         if busy:
@@ -123,12 +123,21 @@ class _KillOneWorker(Reporter):
         self.generations += 1
 
 
+def _slow_cartpole(path: Path, out: Path) -> Path:
+    """Jobs long enough (gymnasium, 20 episodes) that a worker is busy when results come."""
+    config = tiny_cartpole(path, out, n_p=24, generations=4)
+    text = config.read_text().replace("[fitness]\nepisodes = 2\n",
+                                      '[fitness]\nepisodes = 20\nbackend = "gymnasium"\n')
+    assert "backend" in text
+    config.write_text(text)
+    return config
+
+
 def test_a_worker_killed_mid_generation_changes_nothing(tmp_path: Path, cluster: Client) -> None:
-    config = tiny_cartpole(tmp_path / "c.toml", tmp_path / "serial", n_p=24, generations=3)
-    serial = _evolve(config, None)
-    killer = _KillOneWorker(cluster, when=2)
-    moved = tiny_cartpole(tmp_path / "k.toml", tmp_path / "killed", n_p=24, generations=3)
-    killed = _evolve(moved, cluster.scheduler.address, killer)
+    serial = _evolve(_slow_cartpole(tmp_path / "c.toml", tmp_path / "serial"), None)
+    killer = _KillOneWorker(cluster)
+    killed = _evolve(_slow_cartpole(tmp_path / "k.toml", tmp_path / "killed"),
+                     cluster.scheduler.address, killer)
     assert killer.killed is not None, "no worker was busy when the generation's results came"
     address, pid, keys = killer.killed
     assert keys and all(str(key).startswith("dtcc-") for key in keys)

@@ -1,15 +1,22 @@
-"""The Executor seam: where evaluations run (this process or local worker processes).
+"""The Executor seam: where evaluations run (this process, local worker processes, Dask).
 
 A run kind only ever calls ``make_executor(workers, factory, args)`` and
 ``map_jobs(executor, jobs)``. Each worker builds its heavy state (environment, tree cache,
 data table) once, through ``factory(*args)``, and keeps it for every job it is given; results
 come back in job order, so the outcome does not depend on the number of workers. Another
-engine plugs in by returning a ``concurrent.futures.Executor`` from ``make_executor``; no run
-kind changes.
+engine plugs in by returning a ``concurrent.futures.Executor`` from ``make_executor`` (a
+:class:`BatchExecutor` if it maps batches itself); no run kind changes.
+
+Where the jobs run is the caller's choice, not the run kind's: inside
+``use_scheduler(Scheduler(address))`` (what ``dtcc evolve --scheduler`` sets) ``make_executor``
+returns a Dask executor (``dtcc.run.dask_executor``) instead of local processes, and the run's
+configuration, its fingerprint and its results stay what they are without it.
 
 Workers never outlive their run: each asks the kernel to kill it when its parent dies
 (``PR_SET_PDEATHSIG`` on Linux) and also watches its parent's pid, so a SIGKILLed ``dtcc
-evolve`` leaves no idle processes behind (and no worker keeps the run directory's lock).
+evolve`` leaves no idle processes behind (and no worker keeps the run directory's lock). The
+worker processes of a ``LocalCluster`` that dtcc starts exit on their own when it dies (Dask's
+nanny pipe) and the cluster is closed with the executor.
 """
 
 from __future__ import annotations
@@ -25,7 +32,10 @@ from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import Executor, Future, ProcessPoolExecutor
 from typing import Any, TypeVar
 
-__all__ = ["SerialExecutor", "make_executor", "map_jobs"]
+from dtcc.run.scheduler import BatchExecutor, Scheduler, current_scheduler, use_scheduler
+
+__all__ = ["BatchExecutor", "Scheduler", "SerialExecutor", "current_scheduler", "make_executor",
+           "map_jobs", "use_scheduler"]
 
 T = TypeVar("T")
 
@@ -104,7 +114,16 @@ class SerialExecutor(Executor):
 def make_executor(
     workers: int, factory: Callable[..., Callable[[Any], Any]], args: tuple[Any, ...]
 ) -> Executor:
-    """An executor whose workers each hold ``factory(*args)``, built once per process."""
+    """An executor whose workers each hold ``factory(*args)``, built once per process.
+
+    Inside ``use_scheduler`` it is a Dask executor; ``workers`` is then the size of a
+    ``"local"`` cluster (a remote cluster has the workers it has).
+    """
+    scheduler = current_scheduler()
+    if scheduler is not None:
+        from dtcc.run.dask_executor import DaskExecutor  # only runs on Dask import it
+
+        return DaskExecutor(scheduler, workers, factory, args)
     if workers <= 1:
         return SerialExecutor(factory, args)
     context = multiprocessing.get_context("spawn" if _threads_unsafe() else "fork")
@@ -128,6 +147,8 @@ def map_jobs(
 
     ``on_result(1)`` is called as each result arrives (in order), for progress displays.
     """
+    if isinstance(executor, BatchExecutor):
+        return executor.map_ordered(list(jobs), on_result)
     results = []
     if isinstance(executor, SerialExecutor):
         for job in jobs:

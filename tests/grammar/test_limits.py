@@ -60,7 +60,14 @@ _MEASURE = textwrap.dedent("""
     with contextlib.redirect_stdout(io.StringIO()) as out:
         check(sys.argv[1], [])
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
-    peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    # VmHWM is this process image's own peak; ru_maxrss also keeps the peak of the process
+    # that forked it (Linux carries it across exec), here the whole pytest process.
+    try:
+        with open("/proc/self/status") as status:
+            peak_mb = next(int(line.split()[1]) for line in status
+                           if line.startswith("VmHWM:")) / 1024
+    except (OSError, StopIteration):
+        peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(wall, cpu, peak_mb, out.getvalue().count("\\n"))
 """)
 

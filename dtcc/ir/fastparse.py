@@ -17,8 +17,10 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Iterable
 from typing import Final
 
+from dtcc.errors import IRError
 from dtcc.ir.nodes import (
     Action,
     BinOp,
@@ -40,7 +42,7 @@ from dtcc.ir.nodes import (
 from dtcc.ir.program import Signature
 from dtcc.ir.typecheck import output_problem, variable_problem
 
-__all__ = ["fast_parse"]
+__all__ = ["fast_parse", "lower_dot"]
 
 _TOKEN: Final = re.compile(
     r"[ \t\f\r\n]*(?:((?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)|([A-Za-z_]\w*)"
@@ -242,10 +244,22 @@ class _Reader:
         self._expect(")")
         if self.task is not None and len(weights) != self.task.n_inputs:
             raise _Reject
-        total: Expr = BinOp("*", weights[0], Var(0))
-        for i, weight in enumerate(weights[1:], start=1):
-            total = BinOp("+", total, BinOp("*", weight, Var(i)))
-        return total
+        return lower_dot(weights)
+
+
+def lower_dot(weights: Iterable[Expr]) -> Expr:
+    """``dot([w0, …, wn-1])`` as the left-folded sum ``((w0*x[0] + w1*x[1]) + …)``.
+
+    Later stages then see one uniform expression language; the fold order is the order every
+    target evaluates it in, so the sums agree bit for bit.
+    """
+    total: Expr | None = None
+    for i, weight in enumerate(weights):
+        term = BinOp("*", weight, Var(i))
+        total = term if total is None else BinOp("+", total, term)
+    if total is None:
+        raise IRError("dot needs at least one weight")
+    return total
 
 
 def _finite(token: str) -> float:

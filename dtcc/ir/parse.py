@@ -26,14 +26,13 @@ from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from dtcc.errors import IRError
-from dtcc.ir.fastparse import fast_parse
+from dtcc.ir.fastparse import fast_parse, lower_dot
 from dtcc.ir.limits import check_depth, check_expr_depth
 from dtcc.ir.nodes import (
     Action,
     BinOp,
     Call,
     Compare,
-    CompareOp,
     Const,
     Expr,
     Leaf,
@@ -89,11 +88,6 @@ def located(text: str, pos: int, what: str) -> IRError:
 
 def _fail(token: Token, what: str) -> IRError:
     return located(_STATE.get().text, token.start_pos or 0, what)
-
-
-_PREFIX: Final[dict[str, CompareOp]] = {
-    "lt": "<", "gt": ">", "le": "<=", "ge": ">=", "eq": "==", "ne": "!=",
-}
 
 
 @v_args(inline=True)
@@ -193,21 +187,6 @@ class _Builder(Transformer[Token, Tree | Expr]):
             raise _fail(keyword, f"dot has {len(weights)} weights but the task has "
                                  f"{task.n_inputs} inputs")
         return lower_dot(weights)
-
-
-def lower_dot(weights: Iterable[Expr]) -> Expr:
-    """``dot([w0, …, wn-1])`` as the left-folded sum ``((w0*x[0] + w1*x[1]) + …)``.
-
-    Later stages then see one uniform expression language; the fold order is the order every
-    target evaluates it in, so the sums agree bit for bit.
-    """
-    total: Expr | None = None
-    for i, weight in enumerate(weights):
-        term = BinOp("*", weight, Var(i))
-        total = term if total is None else BinOp("+", total, term)
-    if total is None:
-        raise IRError("dot needs at least one weight")
-    return total
 
 
 def _number(token: Token) -> float:

@@ -50,6 +50,9 @@ class Policy:
     leaves: dict[int, LeafStats] = field(default_factory=dict)
     metrics: dict[str, Any] = field(default_factory=dict)
     provenance: dict[str, Any] = field(default_factory=dict)
+    stage: dict[str, Any] | None = None
+    """A parameterised stage before the tree (a vision pipeline's kernels), schema-checked
+    JSON data; None for the policies whose ``task.features`` stage says it all."""
 
     def save(self, path: str | os.PathLike[str]) -> Path:
         """Write the policy atomically as ``dtcc.policy/1`` JSON.
@@ -73,6 +76,7 @@ class Policy:
             "leaves": {str(k): _leaf_to_json(v) for k, v in sorted(self.leaves.items())},
             "metrics": dict(self.metrics),
             "provenance": dict(self.provenance),
+            **({"stage": self.stage} if self.stage is not None else {}),
         }
 
     def leaf_actions(self) -> dict[int, int]:
@@ -256,8 +260,24 @@ def loads(text: str, source: str = "<policy>") -> Policy:
     metrics = doc.get("metrics", {})
     _check_metrics(source, metrics, program)
     leaf_table = _read_leaves(source, doc.get("leaves", {}), program)
+    stage = doc.get("stage")
+    if stage is not None:
+        _check_stage(source, stage, program)
     return Policy(program=program, leaves=leaf_table, metrics=dict(metrics),
-                  provenance=dict(doc.get("provenance", {})))
+                  provenance=dict(doc.get("provenance", {})), stage=stage)
+
+
+def _check_stage(source: str, stage: dict[str, Any], program: Program) -> None:
+    """A vision stage of k kernels feeds 2k inputs; each kernel holds 5 x 5 x 3 integers."""
+    taps = schema.VISION_TAPS
+    for i, kernel in enumerate(stage["kernels"]):
+        if len(kernel) != taps:
+            raise _fail(source, f"stage.kernels[{i}]", f"holds {len(kernel)} integers, not "
+                                                       f"{taps} (5 x 5 x 3)")
+    if len(program.inputs) != 2 * len(stage["kernels"]):
+        raise _fail(source, "task.inputs", f"declares {len(program.inputs)} inputs but "
+                                           f"{len(stage['kernels'])} kernels give "
+                                           f"{2 * len(stage['kernels'])} coordinates")
 
 
 def load(path: str | os.PathLike[str]) -> Policy:

@@ -28,7 +28,7 @@ from typing import Any, Final
 from dtcc.errors import PolicyError
 from dtcc.validate import check_int, check_number
 
-__all__ = ["DOCUMENT", "FORMAT", "check", "parse"]
+__all__ = ["DOCUMENT", "FORMAT", "VISION_TAPS", "check", "parse"]
 
 FORMAT: Final = "dtcc.policy/1"
 
@@ -260,7 +260,8 @@ _FIGURES = Object({"noise": Text(null=True), "horizon": Text(null=True),
                    "regions": Text(null=True)}, null=True)
 _METRICS = Object({
     "train_mean": _SCORE, "test_mean": _SCORE, "test_std": Number(0.0, null=True),
-    "test_episodes": _COUNT, "solved": Boolean(null=True),
+    "test_episodes": _COUNT, "test_min": _SCORE, "test_max": _SCORE,
+    "solved": Boolean(null=True),
     "solved_share": Number(0.0, 1.0, null=True), "complexity_M": _SCORE,
     "depth": _COUNT, "splits": _COUNT, "leaves": _COUNT,
     "robustness": ListOf(_NOISE_POINT, null=True), "horizon": _HORIZON, "figures": _FIGURES,
@@ -273,9 +274,17 @@ _PROVENANCE = Object({
     "command": Text(null=True), "rounded": ListOf(_ROUNDED, null=True),
 })
 
+# A vision pipeline's feature stage (``dtcc.vision.stage``): kernel integers q, weight q/scale.
+VISION_TAPS: Final = 5 * 5 * 3
+_STAGE = Object({
+    "kind": Text(choices=("vision",)), "crop_top": Integer(0, 200), "size": Integer(5, 512),
+    "scale": Integer(4096, 4096),
+    "kernels": ListOf(ListOf(Integer(-32768, 32768), nonempty=True), nonempty=True),
+}, required=("kind", "kernels"), null=True)
+
 DOCUMENT: Final = Object({
     "format": Literal(FORMAT), "task": _TASK, "tree": TreeData(), "leaves": LeafTable(_LEAF),
-    "metrics": _METRICS, "provenance": _PROVENANCE,
+    "metrics": _METRICS, "provenance": _PROVENANCE, "stage": _STAGE,
 }, required=("format", "task", "tree"))
 """Every field of ``dtcc.policy/1`` with its type and range (shape in ``DESIGN.md``)."""
 

@@ -29,7 +29,13 @@ def compile_policy(policy_path: Path, target: str, out_dir: Path, name: str) -> 
     from dtcc.emit import render
     from dtcc.policy import load
 
-    files = render(load(policy_path), target, name)
+    policy = load(policy_path)
+    if policy.stage is not None:  # a vision pipeline: its stage is emitted with the tree
+        from dtcc.vision.cli import render_pipeline
+
+        files = render_pipeline(policy, target, name)
+    else:
+        files = render(policy, target, name)
     ensure_writable_dir(out_dir)
     return [write_text(out_dir / file_name, files[file_name]) for file_name in sorted(files)]
 

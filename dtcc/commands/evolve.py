@@ -23,6 +23,7 @@ from dtcc.run import RunDir
 from dtcc.run.progress import ConsoleReporter
 from dtcc.run.scheduler import Scheduler, use_scheduler
 from dtcc.tabular.cli import evolve_command, is_tabular_config
+from dtcc.vision.config import is_vision_config
 from dtcc.workspace import grammar_for, task_for
 
 __all__ = ["register", "resolve_config"]
@@ -100,6 +101,17 @@ def _evolve(
     A config with ``[task] kind = "tabular"`` evolves a classifier on a CSV table instead.
     """
     command = "dtcc " + shlex.join(sys.argv[1:])
+    if config is not None and is_vision_config(config):
+        if grammar is not None or env is not None or population is not None \
+                or scheduler is not None:
+            raise ConfigError("dtcc evolve", "--grammar, --env, --population and --scheduler "
+                              "do not apply to vision configs (set them in the TOML)")
+        from dtcc.vision.cli import evolve_command as evolve_vision
+
+        evolve_vision(config, {"out": out, "seed": seed, "workers": workers,
+                               "generations": generations}, resume=resume, force=force,
+                      command=command, quiet=quiet)
+        return
     if config is not None and is_tabular_config(config):
         if grammar is not None or env is not None or population is not None:
             raise ConfigError("dtcc evolve", "--grammar, --env and --population do not apply "

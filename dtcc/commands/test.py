@@ -75,6 +75,10 @@ def _test(
     data: Path | None = typer.Option(
         None, "--data", help="CSV table (tabular policies); every row is scored, training "
                              "rows included (the policy does not record its held-out fold)."),
+    baseline: str | None = typer.Option(None, "--baseline", help="'random': uniformly random "
+                                        "actions on the same episodes (vision pipelines)."),
+    max_steps: int | None = typer.Option(None, "--max-steps", help="Cap each episode at N "
+                                         "steps (vision pipelines; default: full episodes)."),
 ) -> None:
     """Test a policy greedily (learning off), or score a tabular one on a CSV table."""
     if data is not None:
@@ -87,6 +91,15 @@ def _test(
     except ValueError as exc:
         raise ConfigError("--noise", str(exc)) from None
     policy = load(policy_path)
+    if policy.stage is not None:
+        from dtcc.vision.cli import test_command
+
+        if max_steps is not None:
+            check_int("--max-steps", max_steps, 1)
+        test_command(policy, str(policy_path), episodes, seed, baseline, max_steps, as_json)
+        return
+    if baseline is not None or max_steps is not None:
+        raise ConfigError("--baseline", "--baseline and --max-steps apply to vision pipelines")
     if policy.program.task_kind == "tabular":
         raise ConfigError("dtcc test", f"{policy_path} is a tabular policy: give --data FILE")
     task = policy_task(policy)

@@ -1,0 +1,95 @@
+"""After a vision run: the best pair tested, written as ``best.policy.json``, and figures.
+
+``fitness.png`` draws the best pair's score per generation and the best ever;
+``evaluations.png`` is Figure 5.5's right half: cumulative evaluations with clustering
+against the pairs that would have been evaluated without it.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+from dtcc.plots import save_figure
+from dtcc.policy import Policy
+from dtcc.run import LogRows, RunDir
+from dtcc.vision.atari import action_names, atari_task, make_env
+from dtcc.vision.config import VisionConfig
+from dtcc.vision.evaluate import stage_of
+from dtcc.vision.pipeline import make_policy
+from dtcc.vision.run import BestPair
+from dtcc.vision.testing import pipeline_returns, summary
+
+__all__ = ["evaluations_plot", "finish_pipeline", "fitness_figure"]
+
+
+def _figure() -> tuple[Any, Any]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib import pyplot as plt
+
+    return plt.subplots(figsize=(7, 4), dpi=110)
+
+
+def fitness_figure(path: str | os.PathLike[str], rows: LogRows, title: str) -> Path:
+    """Figure 5.5's left half: best pair score per generation, best ever, mean tree fitness."""
+    fig, ax = _figure()
+    gens = [int(r["generation"]) for r in rows]
+    ax.plot(gens, [r["best_ever"] for r in rows], label="best ever", color="tab:blue",
+            linewidth=2)
+    ax.plot(gens, [r["best"] for r in rows], label="best this generation", color="tab:cyan")
+    ax.plot(gens, [r["mean_tree"] for r in rows], label="mean tree fitness (max over pairs)",
+            color="tab:orange", linewidth=1)
+    ax.set_xlabel("generation")
+    ax.set_ylabel("mean episode return")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="lower right")
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
+def evaluations_plot(path: str | os.PathLike[str], rows: LogRows, title: str) -> Path:
+    """Cumulative evaluations with and without clustering, per generation."""
+    gens = [int(r["generation"]) for r in rows]
+    done, pairs, total_e, total_p = [], [], 0, 0
+    for r in rows:
+        total_e += int(r["evaluations"])
+        total_p += int(r["pairs"])
+        done.append(total_e)
+        pairs.append(total_p)
+    fig, ax = _figure()
+    ax.plot(gens, pairs, label="without clustering", color="tab:gray", linestyle="--")
+    ax.plot(gens, done, label="with DBSCAN clustering", color="tab:blue", linewidth=2)
+    saved = 1 - total_e / total_p if total_p else 0.0
+    ax.set_title(f"{title}: {saved:.0%} of evaluations saved")
+    ax.set_xlabel("generation")
+    ax.set_ylabel("cumulative evaluations")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="upper left")
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
+def finish_pipeline(config: VisionConfig, run_dir: RunDir, best: BestPair, rows: LogRows,
+                    command: str) -> Policy:
+    """Test the best pair, write its policy and the run's figures; the policy."""
+    stage = stage_of(best.kernels)
+    env_id = config.task.env
+    returns = pipeline_returns(stage, best.tree, env_id, config.test.episodes, config.run.seed,
+                               config.test.max_steps or None)
+    test = summary(returns)
+    env = make_env(env_id)
+    names = action_names(env, atari_task(env_id).n_actions)
+    env.close()
+    metrics: dict[str, Any] = {"train_mean": best.score, "test_mean": test["mean"],
+                               "test_std": test["std"], "test_min": test["min"],
+                               "test_max": test["max"], "test_episodes": test["episodes"]}
+    provenance = {"seed": config.run.seed, "generation": best.generation, "command": command}
+    policy = make_policy(stage, best.tree, env_id, names, metrics, provenance)
+    policy.save(run_dir.policy)
+    fitness_figure(run_dir.plot, rows, env_id)
+    evaluations_plot(run_dir.file("evaluations.png"), rows, env_id)
+    return policy

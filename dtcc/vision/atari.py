@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 from dtcc.errors import ConfigError
 
 __all__ = ["ATARI_TASKS", "FRAME_SHAPE", "AtariTask", "Frame", "action_names", "atari_task",
-           "make_env", "run_episode"]
+           "make_env", "reset_episode", "run_episode"]
 
 Frame = NDArray[np.uint8]
 """One observation: 210 rows x 160 columns x 3 channels (RGB), as ALE gives it."""
@@ -79,6 +79,25 @@ def action_names(env: Any, n_actions: int) -> tuple[str, ...]:
     return tuple(str(n) for n in names[:n_actions])
 
 
+def reset_episode(env: Any, seed: int) -> Frame:
+    """The first frame of the episode of ``seed``: what ``env.reset(seed=seed)`` gives.
+
+    ``reset(seed=...)`` reloads the ROM (about half a second here); after the first load,
+    re-seeding the environment's two generators (``seed_game``) and a plain ``reset`` reach
+    the same state without the reload (a test checks it frame by frame). Without sticky
+    actions the emulator itself is deterministic, so in ``NoFrameskip`` games the seed
+    changes nothing: a deterministic pipeline plays the same episode every time.
+    """
+    base = env.unwrapped
+    if getattr(base, "_dtcc_loaded", False):
+        base.seed_game(int(seed))
+        frame, _ = env.reset()
+    else:
+        frame, _ = env.reset(seed=int(seed))
+        base._dtcc_loaded = True
+    return frame  # type: ignore[no-any-return]
+
+
 def run_episode(env: Any, act: Callable[[Frame], int], seed: int,
                 max_steps: int | None = None,
                 on_frame: Callable[[Frame], None] | None = None) -> tuple[float, int]:
@@ -86,7 +105,7 @@ def run_episode(env: Any, act: Callable[[Frame], int], seed: int,
 
     ``act`` maps the raw frame to an action index (< the task's ``n_actions``).
     """
-    frame, _ = env.reset(seed=int(seed))
+    frame = reset_episode(env, seed)
     total, steps = 0.0, 0
     while max_steps is None or steps < max_steps:
         if on_frame is not None:

@@ -108,8 +108,11 @@ class ClusterSettings:
     min_samples: int = 2
     vision_samples: int = 100
     tree_samples: int = 100
+    record_steps: int = 2000
+    """Steps of the random-action episode the vision samples are drawn from (at most)."""
 
     def __post_init__(self) -> None:
+        check_int("clustering.record_steps", self.record_steps, 1, 10 ** 6)
         check_number("clustering.eps_vision", self.eps_vision, 1e-9)
         check_number("clustering.eps_tree", self.eps_tree, 1e-9)
         check_number("clustering.gamma", self.gamma, 0.0, 1.0)

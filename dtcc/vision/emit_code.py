@@ -19,6 +19,7 @@ from dtcc.emit.exprs import Used, c_compare, python_compare
 from dtcc.emit.names import C_RESERVED, PYTHON_RESERVED, check_identifier, one_line
 from dtcc.ir.nodes import Action, Leaf
 from dtcc.ir.text import to_text
+from dtcc.ir.walk import tree_vars
 from dtcc.policy import Policy
 from dtcc.vision.pipeline import pipeline_parts
 from dtcc.vision.stage import FRAME_COLS, FRAME_ROWS, KERNEL, SCALE, VisionStage, source_index
@@ -234,6 +235,7 @@ def emit_c(policy: Policy, name: str) -> dict[str, str]:
         f"int {name}_act(const unsigned char frame[210 * 160 * 3])", "{",
         f"    int c[{n}];",
         f"    {name}_features(frame, c);", "    {",
-        *(f"    const double {v} = (double)c[{i}];" for i, v in enumerate(inputs)),
+        *(f"    const double {v} = (double)c[{i}];" for i, v in enumerate(inputs)
+          if i in tree_vars(tree)),
         *("    " + line for line in body), "    }", "}", ""])
     return {f"{name}.h": header, f"{name}.c": source}

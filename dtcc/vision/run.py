@@ -42,7 +42,6 @@ __all__ = ["KIND", "BestPair", "VisionGenerations", "evolve_pipeline", "rng"]
 
 KIND = "vision"
 _CMA, _GP, _PAIRING, _EPISODES, _RECORD, _SAMPLES, TEST = range(7)
-RECORD_STEPS = 2000
 
 
 def rng(seed: int, *key: int) -> np.random.Generator:
@@ -89,7 +88,8 @@ def record_frames(config: VisionConfig) -> list[Frame]:
     draw = rng(config.run.seed, _RECORD)
     frames: list[Frame] = []
     run_episode(env, lambda f: int(draw.integers(n_actions)),
-                int(draw.integers(2 ** 31)), RECORD_STEPS, on_frame=frames.append)
+                int(draw.integers(2 ** 31)), config.clustering.record_steps,
+                on_frame=frames.append)
     env.close()
     count = min(config.clustering.vision_samples, len(frames))
     picked = np.sort(draw.choice(len(frames), size=count, replace=False))

@@ -65,14 +65,19 @@ def paddle_tree() -> Split:
                  Split(Compare(">", Var(3), Const(0.5)), Leaf(1, Action(3)), Leaf(2, Action(0))))
 
 
-def reference(policy: Policy, frames: tuple[np.ndarray, ...]) -> list[str]:
-    """``x0 y0 ... action`` per frame by the numpy definition and the IR interpreter."""
+def reference(policy: Policy, frames: tuple[np.ndarray, ...], dense: bool = True) -> list[str]:
+    """``x0 y0 ... action`` per frame by numpy and the IR interpreter.
+
+    ``dense``: the 75-tap definition; otherwise the training path (the sparse scanner, equal
+    to the definition by ``test_stage``).
+    """
     from dtcc.vision.pipeline import pipeline_parts
 
     stage, tree = pipeline_parts(policy)
+    scanner = stage.scanner(frames[0])
     out = []
     for f in frames:
-        coords = stage.coordinates(f)
+        coords = stage.coordinates(f) if dense else scanner.coordinates(f)
         leaf = interpret(tree, [float(c) for c in coords])
         assert isinstance(leaf.output, Action)
         out.append(" ".join(str(c) for c in (*coords, leaf.output.k)))

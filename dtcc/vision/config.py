@@ -99,11 +99,11 @@ class ClusterSettings:
     """DBSCAN behaviour clustering that skips evaluations (section 5.2.3)."""
 
     enabled: bool = True
-    eps_vision: float = 20.0
+    eps_vision: float = 150.0
     """eps_0 for the kernels' coordinate behaviours (Euclidean, pixels)."""
-    eps_tree: float = 3.0
+    eps_tree: float = 4.5
     """eps_0 for the trees' one-hot action behaviours (sqrt(2) per differing sample)."""
-    gamma: float = 0.97
+    gamma: float = 0.98
     """eps_g = eps_0 * gamma**g."""
     min_samples: int = 2
     vision_samples: int = 100

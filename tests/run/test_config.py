@@ -11,7 +11,8 @@ from dtcc.errors import ConfigError
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 # Tabular experiments have their own loader (dtcc.tabular.config, tested in tests/tabular).
 RL_EXAMPLES = sorted(p for p in EXAMPLES.rglob("*.toml")
-                     if tomllib.loads(p.read_text()).get("task", {}).get("kind") != "tabular")
+                     if tomllib.loads(p.read_text()).get("task", {}).get("kind")
+                     not in ("tabular", "vision"))
 
 
 @pytest.mark.parametrize("path", RL_EXAMPLES, ids=lambda p: p.name)

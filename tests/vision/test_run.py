@@ -50,7 +50,7 @@ def test_resume_equals_uninterrupted_and_the_log_has_figure_5_5s_columns(
         assert int(row["pairs"]) == 16  # every kernel set meets every tree
         assert 1 <= int(row["evaluations"]) <= 16
         assert float(row["saved_share"]) == pytest.approx(1 - int(row["evaluations"]) / 16)
-    assert float(rows[1]["eps_vision"]) == pytest.approx(30.0 * 0.97)
+    assert float(rows[1]["eps_vision"]) == pytest.approx(30.0 * 0.98)
     assert "cma" in json.loads((tmp_path / "whole" / "checkpoint.json").read_text())["state"]
 
 

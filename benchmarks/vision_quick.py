@@ -1,0 +1,77 @@
+"""The quick vision configs end to end: evolve, test the pipeline, test random actions.
+
+    python benchmarks/vision_quick.py
+
+For each of examples/quick/{pong,bowling,boxing}.toml: ``dtcc evolve`` (one worker, its
+wall time), then ``dtcc test --json`` of the best pipeline and ``dtcc test --json
+--baseline random`` on the same test episodes, each ``--episodes`` episodes capped at the
+game's ``--max-steps`` below (a pipeline that never throws would play Bowling's 108 000
+frames). Writes ``vision_quick.json`` (``--write``: the tracked copy).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from results_io import ROOT, add_write_flag, dtcc_evolve, save
+
+GAMES = {"pong": 20000, "bowling": 10000, "boxing": 10000}
+
+
+def _test(policy: Path, episodes: int, cap: int, *extra: str) -> dict[str, object]:
+    command = [sys.executable, "-c", "from dtcc.cli import main; raise SystemExit(main())",
+               "test", str(policy), "--json", "--episodes", str(episodes), "--max-steps",
+               str(cap), *extra]
+    done = subprocess.run(command, capture_output=True, text=True)
+    if done.returncode != 0:
+        raise SystemExit(done.stderr[-2000:])
+    return dict(json.loads(done.stdout))
+
+
+def run(game: str, episodes: int, out_root: Path) -> dict[str, object]:
+    config = ROOT / "examples" / "quick" / f"{game}.toml"
+    out = out_root / game
+    seconds = dtcc_evolve(config, 0, out)
+    log = (out / "log.csv").read_text().splitlines()
+    header = log[0].split(",")
+    rows = [dict(zip(header, line.split(","), strict=True)) for line in log[1:]]
+    policy = out / "best.policy.json"
+    metrics = json.loads(policy.read_text())["metrics"]
+    start = time.perf_counter()
+    pipeline = _test(policy, episodes, GAMES[game])
+    test_seconds = time.perf_counter() - start
+    baseline = _test(policy, episodes, GAMES[game], "--baseline", "random")
+    pairs = sum(int(r["pairs"]) for r in rows)
+    evaluated = sum(int(r["evaluations"]) for r in rows)
+    return {"config": str(config.relative_to(ROOT)), "evolve_seconds": round(seconds, 1),
+            "generations": len(rows), "train_best": metrics["train_mean"],
+            "complexity_M": metrics["complexity_M"], "pairs": pairs, "evaluated": evaluated,
+            "saved_share": round(1 - evaluated / pairs, 3), "test_max_steps": GAMES[game],
+            "pipeline": pipeline, "random": baseline, "test_seconds": round(test_seconds, 1)}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--games", default="pong,bowling,boxing")
+    parser.add_argument("--episodes", type=int, default=10)
+    parser.add_argument("--out-root", type=Path, default=None,
+                        help="keep the run directories here (default: a temporary folder)")
+    add_write_flag(parser)
+    args = parser.parse_args()
+    results: dict[str, object] = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        root = args.out_root or Path(tmp)
+        for game in args.games.split(","):
+            results[game] = run(game, args.episodes, root)
+            print(json.dumps({game: results[game]}))
+    save("vision_quick.json", {"episodes": args.episodes, "games": results}, args.write)
+
+
+if __name__ == "__main__":
+    main()

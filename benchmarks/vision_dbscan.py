@@ -4,19 +4,19 @@ For each game: the behaviours of a generation-0 CMA-ES population (lambda 50, si
 100 frames of the recorded random episode, and of 50 initial GP trees on 100 random
 coordinate vectors, exactly as a run computes them; then the share of evaluations DBSCAN
 would save for a grid of eps (min_samples 2) and the nearest-neighbour distance quantiles.
-Writes benchmarks/results/vision_dbscan.json.
+Writes ``vision_dbscan.json`` (``--write``: the tracked copy).
 
     python benchmarks/vision_dbscan.py
 """
 
 from __future__ import annotations
 
+import argparse
 import json
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
+from results_io import add_write_flag, save
 
 from dtcc.vision.behaviour import representatives, tree_behaviour, vision_behaviour
 from dtcc.vision.cmaes import KernelCMA
@@ -25,8 +25,6 @@ from dtcc.vision.gp import TreeGP
 from dtcc.vision.run import _CMA, _GP, _SAMPLES, gp_params, record_frames, rng
 from dtcc.vision.stage import VisionStage, quantise
 
-RESULTS = Path(__file__).resolve().parent / "results" / "vision_dbscan.json"
-COMMAND = "python benchmarks/vision_dbscan.py"
 GAMES = ("PongNoFrameskip-v4", "BowlingNoFrameskip-v4", "BoxingNoFrameskip-v4")
 
 
@@ -62,15 +60,15 @@ def measure(game: str, seed: int = 0) -> dict[str, object]:
 
 
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    add_write_flag(parser)
+    args = parser.parse_args()
     start = time.time()
     rows = [measure(game) for game in GAMES]
     for row in rows:
         print(json.dumps(row))
-    RESULTS.parent.mkdir(exist_ok=True)
-    RESULTS.write_text(json.dumps({"command": COMMAND, "seconds": round(time.time() - start, 1),
-                                   "python": sys.version.split()[0], "games": rows},
-                                  indent=2) + "\n")
-    print(f"wrote {RESULTS}")
+    save("vision_dbscan.json", {"seconds": round(time.time() - start, 1), "games": rows},
+         args.write)
 
 
 if __name__ == "__main__":

@@ -52,7 +52,7 @@ def evolve_command(config: Path, overrides: dict[str, Any], *, resume: bool, for
                                                                      for r in outcome.rows))
     table.caption = (f"{1 - saved:.0%} of pair evaluations saved by clustering; wrote "
                      f"{run_dir.path}/: config.toml log.csv checkpoint.json fitness.png "
-                     "evaluations.png best.policy.json")
+                     "evaluations.png best.policy.json simplified.policy.json")
     Console(quiet=quiet).print(table)
 
 

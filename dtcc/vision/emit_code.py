@@ -8,8 +8,8 @@ printers of ``dtcc.emit`` over the 2k coordinates (as doubles; the comparisons a
 
 The Python module is standard library only and splits each window's sum into a part that
 depends on its rows only (each row's most common colour) and the few pixels unlike their
-row's colour, exactly (integers), so a frame costs milliseconds, not a second; the C file runs the plain 75-tap definition (no heap, no
-globals but constant tables).
+row's colour, exactly (integers), so a frame costs milliseconds, not a second; the C file
+runs the plain 75-tap definition (no heap, no globals but constant tables).
 """
 
 from __future__ import annotations

@@ -1,5 +1,8 @@
 """After a vision run: the best pair tested, written as ``best.policy.json``, and figures.
 
+``simplified.policy.json`` is the same pipeline with the tree's provably dead branches
+removed and equal sibling leaves merged (the same decisions on every coordinate vector).
+
 ``fitness.png`` draws the best pair's score per generation and the best ever;
 ``evaluations.png`` is Figure 5.5's right half: cumulative evaluations with clustering
 against the pairs that would have been evaluated without it.
@@ -11,17 +14,23 @@ import os
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
+from dtcc.ir.nodes import Tree
+from dtcc.passes import deadcode, merge
 from dtcc.plots import save_figure
 from dtcc.policy import Policy
+from dtcc.rl.closure import compile_tree
 from dtcc.run import LogRows, RunDir
 from dtcc.vision.atari import action_names, atari_task, make_env
+from dtcc.vision.behaviour import tree_actions
 from dtcc.vision.config import VisionConfig
 from dtcc.vision.evaluate import stage_of
 from dtcc.vision.pipeline import make_policy
 from dtcc.vision.run import BestPair
 from dtcc.vision.testing import pipeline_returns, summary
 
-__all__ = ["evaluations_plot", "finish_pipeline", "fitness_figure"]
+__all__ = ["evaluations_plot", "finish_pipeline", "fitness_figure", "simplified"]
 
 
 def _figure() -> tuple[Any, Any]:
@@ -73,6 +82,23 @@ def evaluations_plot(path: str | os.PathLike[str], rows: LogRows, title: str) ->
     return save_figure(fig, path)
 
 
+def simplified(tree: Tree, out: int, n_inputs: int) -> Tree:
+    """The tree without provably dead branches, equal sibling leaves merged.
+
+    Thesis 5.3.1 simplified its trees by hand, deleting the conditions that always have the
+    same truth value; here ``deadcode`` proves them so over [0, out - 1] per coordinate.
+    Checked on 20 000 random coordinate vectors: it must decide exactly as ``tree``.
+    """
+    simple = merge(deadcode(tree, [(0.0, float(out - 1))] * n_inputs))
+    samples = np.random.default_rng(0).integers(0, out, size=(20_000, n_inputs))
+    one, two = compile_tree(tree), compile_tree(simple)
+    a, b = tree_actions(tree), tree_actions(simple)
+    for row in samples.tolist():
+        if a[one(tuple(row))] != b[two(tuple(row))]:
+            raise AssertionError("simplification changed a decision")  # a bug, not input
+    return simple
+
+
 def finish_pipeline(config: VisionConfig, run_dir: RunDir, best: BestPair, rows: LogRows,
                     command: str) -> Policy:
     """Test the best pair, write its policy and the run's figures; the policy."""
@@ -90,6 +116,9 @@ def finish_pipeline(config: VisionConfig, run_dir: RunDir, best: BestPair, rows:
     provenance = {"seed": config.run.seed, "generation": best.generation, "command": command}
     policy = make_policy(stage, best.tree, env_id, names, metrics, provenance)
     policy.save(run_dir.policy)
+    simple = simplified(best.tree, stage.out, 2 * stage.k)
+    make_policy(stage, simple, env_id, names, metrics,
+                {**provenance, "passes": ["deadcode", "merge"]}).save(run_dir.simplified)
     fitness_figure(run_dir.plot, rows, env_id)
     evaluations_plot(run_dir.file("evaluations.png"), rows, env_id)
     return policy

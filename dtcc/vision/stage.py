@@ -28,6 +28,7 @@ common colour only the few non-background pixels contribute, scattered with one
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Final
@@ -177,31 +178,47 @@ class Scanner:
     def __init__(self, stage: VisionStage, background: NDArray[np.uint8]) -> None:
         self.stage = stage
         self._rebase(background)
-        self.taps: NDArray[np.float64] = stage._taps
-        self.dy, self.dx = np.divmod(np.arange(KERNEL * KERNEL), KERNEL)
+        taps = stage._taps  # (k, 25, 3)
+        self.taps_t = np.ascontiguousarray(taps.transpose(0, 2, 1))  # (k, 3, 25)
+        self.targets = _targets(stage.size, stage.out)
+        self.offsets = (np.arange(stage.k) * stage.out * stage.out)[:, None]
         self.rebase_at = stage.size * stage.size // 8
 
     def _rebase(self, background: NDArray[np.uint8]) -> None:
-        self.background = background.astype(np.int16)
+        self.background = background.reshape(-1, CHANNELS)
+        self.background16 = self.background.astype(np.int16)
         self.base = self.stage.response(background).reshape(self.stage.k, -1).astype(
             np.float64)
 
     def coordinates(self, frame: NDArray[np.uint8]) -> tuple[int, ...]:
         """The same coordinates as ``VisionStage.coordinates``, exactly."""
         stage = self.stage
-        diff = (stage.preprocess(frame).astype(np.int16) - self.background).reshape(-1, 3)
-        nz = np.flatnonzero(diff.any(axis=1))
+        image = stage.preprocess(frame)
+        img = image.reshape(-1, CHANNELS)
+        ne = img != self.background
+        nz = np.flatnonzero(ne[:, 0] | ne[:, 1] | ne[:, 2])
         out = stage.out
         if nz.size == 0:
             return _argmax(self.base, out)
         if nz.size > self.rebase_at:  # the scene changed: this frame is the new background
-            self._rebase(stage.preprocess(frame))
+            self._rebase(image)
             return _argmax(self.base, out)
-        ys, xs = np.divmod(nz, stage.size)
-        oy, ox = ys[None, :] - self.dy[:, None], xs[None, :] - self.dx[:, None]
-        valid = (oy >= 0) & (oy < out) & (ox >= 0) & (ox < out)
-        index = (oy * out + ox)[valid]
-        weights = self.taps @ diff[nz].T.astype(np.float64)  # (k, 25, n) exact integers
-        response = np.stack([np.bincount(index, weights=w[valid], minlength=out * out)
-                             for w in weights]) + self.base
+        d = (img[nz].astype(np.int16) - self.background16[nz]).astype(np.float64)
+        index = self.targets[nz].reshape(-1)  # output position of each (pixel, tap), -1 out
+        valid = np.flatnonzero(index >= 0)
+        weights = (d @ self.taps_t).reshape(stage.k, -1)  # (k, n * 25) exact integers
+        cells = out * out
+        at = (index[valid][None, :] + self.offsets).reshape(-1)
+        response = np.bincount(at, weights=weights[:, valid].reshape(-1),
+                               minlength=stage.k * cells).reshape(stage.k, cells) + self.base
         return _argmax(response, out)
+
+
+@functools.lru_cache(maxsize=4)
+def _targets(size: int, out: int) -> NDArray[np.intp]:
+    """For each image pixel and tap (dy, dx): the window it falls in, or -1 (outside)."""
+    y, x = np.divmod(np.arange(size * size), size)
+    dy, dx = np.divmod(np.arange(KERNEL * KERNEL), KERNEL)
+    oy, ox = y[:, None] - dy[None, :], x[:, None] - dx[None, :]
+    inside = (oy >= 0) & (oy < out) & (ox >= 0) & (ox < out)
+    return np.where(inside, oy * out + ox, -1)

@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from dtcc.ir import interpret
-from dtcc.ir.nodes import Action, BinOp, Compare, Const, Expr, Split, Tree, Var
+from dtcc.ir.nodes import Action, BinOp, Compare, Const, Expr, Split, Tree
 from dtcc.ir.program import Signature
 from dtcc.ir.typecheck import typecheck
 from dtcc.ir.walk import depth, expr_vars, leaves, splits

@@ -20,8 +20,8 @@ from dtcc.vision.run import evolve_pipeline, make_pairs, rng
 TINY = {"task": {"kind": "vision", "env": "PongNoFrameskip-v4", "max_steps": 40},
         "vision": {"population": 4}, "tree": {"population": 4, "tournament": 2},
         "fitness": {"episodes": 1, "pairing": "all"},
-        "clustering": {"vision_samples": 8, "tree_samples": 20, "record_steps": 60, "eps_vision": 30.0,
-                       "eps_tree": 4.0},
+        "clustering": {"vision_samples": 8, "tree_samples": 20, "record_steps": 60,
+                       "eps_vision": 30.0, "eps_tree": 4.0},
         "test": {"episodes": 2, "max_steps": 40}, "run": {"generations": 3}}
 
 
@@ -69,6 +69,8 @@ def test_finish_writes_a_loadable_pipeline_and_both_figures(tmp_path: Path) -> N
         assert outcome.best is not None
         policy = finish_pipeline(config, run_dir, outcome.best, outcome.rows, "test")
     assert outcome.rows[0]["pairs"] == 4
+    simple = load(tmp_path / "simplified.policy.json")
+    assert simple.metrics["complexity_M"] <= policy.metrics["complexity_M"]
     for name in ("fitness.png", "evaluations.png", "config.toml", "log.csv"):
         assert (tmp_path / name).stat().st_size > 0
     again = load(tmp_path / "best.policy.json")

@@ -46,6 +46,13 @@ def test_cmaes_starts_at_mean_zero_with_the_given_sigma_and_improves() -> None:
     assert float(np.abs(search.es.mean - 0.3).max()) < 0.15
 
 
+def test_both_searches_have_the_run_frameworks_search_shape() -> None:
+    from dtcc.run import Search
+    from dtcc.vision.gp import GPParams, TreeGP
+
+    assert isinstance(KernelCMA(30, lam=8), Search) and isinstance(TreeGP(GPParams()), Search)
+
+
 def test_a_tampered_cmaes_state_is_refused() -> None:
     search = KernelCMA(30, lam=8, sigma=0.1)
     _run(search, 0, 2)

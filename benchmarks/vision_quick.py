@@ -19,7 +19,15 @@ import tempfile
 import time
 from pathlib import Path
 
-from results_io import ROOT, add_write_flag, dtcc_evolve, save
+from results_io import (
+    ROOT,
+    add_write_flag,
+    command,
+    dtcc_evolve,
+    provenance,
+    read_results,
+    save,
+)
 
 GAMES = {"pong": 20000, "bowling": 10000, "boxing": 10000}
 
@@ -64,11 +72,14 @@ def main() -> None:
                         help="keep the run directories here (default: a temporary folder)")
     add_write_flag(parser)
     args = parser.parse_args()
-    results: dict[str, object] = {}
+    # Games not run this time keep their entries (each entry names its own command).
+    results: dict[str, object] = dict(read_results("vision_quick.json", args.write)
+                                      .get("games", {}))
     with tempfile.TemporaryDirectory() as tmp:
         root = args.out_root or Path(tmp)
         for game in args.games.split(","):
-            results[game] = run(game, args.episodes, root)
+            results[game] = {**run(game, args.episodes, root), "command": command(),
+                             "provenance": provenance()}
             print(json.dumps({game: results[game]}))
     save("vision_quick.json", {"episodes": args.episodes, "games": results}, args.write)
 

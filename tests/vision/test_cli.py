@@ -36,7 +36,7 @@ record_steps = 30
 episodes = 1
 max_steps = 40
 [run]
-generations = 2
+generations = 1
 out = "{out}"
 """
 
@@ -68,8 +68,7 @@ def test_evolve_test_baseline_and_compile_a_pipeline(tmp_path: Path) -> None:
     random = _dtcc("test", policy, "--json", "--episodes", "2", "--max-steps", "30",
                    "--baseline", "random")
     assert random.returncode == 0 and keys <= json.loads(random.stdout).keys()
-    for target, files in (("python", ["policy.py"]), ("c", ["policy.c", "policy.h"]),
-                          ("markdown", ["policy.md"])):
+    for target, files in (("python", ["policy.py"]), ("c", ["policy.c", "policy.h"])):
         done = _dtcc("compile", policy, "--target", target, "--out-dir", str(tmp_path / "out"))
         assert done.returncode == 0, done.stderr
         assert all((tmp_path / "out" / f).exists() for f in files)

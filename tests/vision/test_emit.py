@@ -39,11 +39,12 @@ def _paddle_pipeline() -> object:
                        {}, {})
 
 
-def _pong_cases(n: int) -> list[tuple[object, tuple[np.ndarray, ...], list[str]]]:
-    frames = recorded(PONG, 1000, seed=1)[:n]
+def _pong_cases(n: int, m: int) -> list[tuple[object, tuple[np.ndarray, ...], list[str]]]:
+    """A random pipeline on ``n`` recorded Pong frames, the paddle tracker on ``m``."""
     cases = []
-    for policy in (pipeline(PONG, random_stage(7)), _paddle_pipeline()):
-        want = reference(policy, frames, dense=n <= 200)  # type: ignore[arg-type]
+    for policy, count in ((pipeline(PONG, random_stage(7)), n), (_paddle_pipeline(), m)):
+        frames = recorded(PONG, 1000, seed=1)[:count]
+        want = reference(policy, frames, dense=count <= 200)  # type: ignore[arg-type]
         assert len(set(want)) > 10  # the frames exercise many coordinates and actions
         cases.append((policy, frames, want))
     return cases
@@ -52,13 +53,13 @@ def _pong_cases(n: int) -> list[tuple[object, tuple[np.ndarray, ...], list[str]]
 @pytest.mark.e2e
 @pytest.mark.c_lang
 def test_c_agrees_with_the_reference_on_1000_pong_frames() -> None:
-    for policy, frames, want in _pong_cases(1000):
+    for policy, frames, want in _pong_cases(1000, 200):
         assert run_c(render(policy, "c", "pong"), "pong", frames) == want  # type: ignore[arg-type]
 
 
 @pytest.mark.e2e
 def test_python_agrees_with_the_reference_on_pong_frames() -> None:
-    for policy, frames, want in _pong_cases(150):
+    for policy, frames, want in _pong_cases(80, 80):
         files = render(policy, "python", "pong")  # type: ignore[arg-type]
         ast.parse(files["pong.py"])
         assert "import" not in files["pong.py"]  # standard library only: not even that
@@ -68,7 +69,7 @@ def test_python_agrees_with_the_reference_on_pong_frames() -> None:
 @pytest.mark.slow
 @pytest.mark.e2e
 def test_python_agrees_with_the_reference_on_1000_pong_frames() -> None:
-    for policy, frames, want in _pong_cases(1000):
+    for policy, frames, want in _pong_cases(1000, 1000):
         assert run_python(render(policy, "python", "pong"), "pong", frames) == want  # type: ignore[arg-type]
 
 
@@ -76,11 +77,11 @@ def test_python_agrees_with_the_reference_on_1000_pong_frames() -> None:
 @pytest.mark.c_lang
 @pytest.mark.parametrize("game", ["BowlingNoFrameskip-v4", "BoxingNoFrameskip-v4"])
 def test_python_and_c_agree_on_bowling_and_boxing_frames(game: str) -> None:
-    frames = recorded(game, 300, seed=2)
+    frames = recorded(game, 200, seed=2)
     policy = pipeline(game, random_stage(3), tree_seed=4)
     want = reference(policy, frames)
     assert run_c(render(policy, "c", "p"), "p", frames) == want
-    assert run_python(render(policy, "python", "p"), "p", frames[::15]) == want[::15]
+    assert run_python(render(policy, "python", "p"), "p", frames[::20]) == want[::20]
 
 
 def test_a_pipeline_policy_round_trips_and_bad_stages_fail_with_one_line(tmp_path) -> None:

@@ -50,7 +50,7 @@ def measure(game: str, seed: int = 0) -> dict[str, object]:
     vis = np.stack([vision_behaviour(s, frames) for s in stages])
     tre = np.stack([tree_behaviour(t, samples, n_actions) for t in trees])
     out: dict[str, object] = {"game": game}
-    for name, points, grid in (("vision", vis, (50, 100, 200, 400, 800)),
+    for name, points, grid in (("vision", vis, (50, 100, 150, 200, 400, 800)),
                                ("tree", tre, (1.5, 3.0, 4.5, 6.0, 9.0))):
         nn = _nn(points)
         out[name] = {"nn_quantiles": {q: float(np.quantile(nn, q / 100))

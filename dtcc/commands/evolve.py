@@ -100,6 +100,12 @@ def _evolve(
     A config with ``[task] kind = "tabular"`` evolves a classifier on a CSV table instead.
     """
     command = "dtcc " + shlex.join(sys.argv[1:])
+    if config is not None and _team(config, grammar, env, population):
+        from dtcc.marl.cli import evolve_command as evolve_team
+
+        evolve_team(config, out, resume=resume, force=force, workers=workers, seed=seed,
+                    generations=generations, command=command, console=Console(quiet=quiet))
+        return
     if config is not None and is_tabular_config(config):
         if grammar is not None or env is not None or population is not None:
             raise ConfigError("dtcc evolve", "--grammar, --env and --population do not apply "
@@ -131,6 +137,18 @@ def _evolve(
                               "may be too short for the grammar")
         finished = finish(cfg, run_dir, task, grammar_obj, outcome.best, outcome.rows, command)
     _summary(Console(quiet=quiet), run_dir, finished)
+
+
+def _team(config: Path, grammar: str | None, env: str | None, population: int | None) -> bool:
+    """Whether the config is a team run (``[task] kind = "team"``, thesis chapter 6)."""
+    from dtcc.marl.config import is_team_config
+
+    if not is_team_config(config):
+        return False
+    if grammar is not None or env is not None or population is not None:
+        raise ConfigError("dtcc evolve", "--grammar, --env and --population do not apply "
+                          "to team configs (set them in the TOML)")
+    return True
 
 
 def register(app: typer.Typer) -> None:

@@ -68,6 +68,15 @@ def _simplify(
     """
     check_int("--episodes", episodes, 1)
     check_int("--seed", seed, 0)
+    from dtcc.marl.cli import is_team_file
+
+    if is_team_file(policy_path):  # a team: every agent's tree, visits from team episodes
+        if data is not None or rounded:
+            raise ConfigError("dtcc simplify", "--data and --round do not apply to teams")
+        from dtcc.marl.cli import simplify_command
+
+        simplify_command(policy_path, out, episodes, seed, proof_only)
+        return
     policy = load(policy_path)
     if policy.program.task_kind == "tabular":
         result = simplify_table(policy, data)

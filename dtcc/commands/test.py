@@ -75,8 +75,28 @@ def _test(
     data: Path | None = typer.Option(
         None, "--data", help="CSV table (tabular policies); every row is scored, training "
                              "rows included (the policy does not record its held-out fold)."),
+    baseline: str | None = typer.Option(None, "--baseline", help="Teams: 'random' tests a "
+                                        "random team on the same seeds instead."),
+    max_cycles: int | None = typer.Option(None, "--max-cycles", help="Teams: steps per test "
+                                          "episode (default: the team file's, 500)."),
 ) -> None:
-    """Test a policy greedily (learning off), or score a tabular one on a CSV table."""
+    """Test a policy greedily (learning off), or score a tabular one on a CSV table.
+
+    A team file (``*.team.json``) gets Table 6.5's figures over the test episodes.
+    """
+    from dtcc.marl.cli import is_team_file
+
+    if is_team_file(policy_path):
+        from dtcc.marl.cli import test_command
+
+        check_int("--episodes", episodes, 1)
+        check_int("--seed", seed, 0)
+        if max_cycles is not None:
+            check_int("--max-cycles", max_cycles, 1)
+        test_command(policy_path, episodes, seed, baseline, as_json, max_cycles)
+        return
+    if baseline is not None or max_cycles is not None:
+        raise ConfigError("--baseline", "--baseline and --max-cycles apply to team files")
     if data is not None:
         _print(score_table(policy_path, data), f"{policy_path.name} on {data.name}", as_json)
         return

@@ -1,0 +1,94 @@
+"""After a team run: the final team (each seat's best), its test, the team file, the figure.
+
+The final team is the best individual of every population with the leaves it learned in
+the evaluation that gave it its fitness (thesis 6.2.3); it is tested greedily over unseen
+episodes (Table 6.5) and written as ``best.team.json`` with each leaf's test coverage.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from collections.abc import Sequence
+from pathlib import Path
+
+from dtcc.errors import ConfigError
+from dtcc.ir.nodes import Learned
+from dtcc.ir.parse import parse
+from dtcc.ir.walk import leaves
+from dtcc.marl.best import AgentBest
+from dtcc.marl.config import TeamConfig
+from dtcc.marl.task import MultiAgentTask, get_task
+from dtcc.marl.team import Agent, Team
+from dtcc.marl.testing import test_team, with_coverage
+from dtcc.metrics import complexity, depth, splits
+from dtcc.plots import save_figure
+from dtcc.policy import LeafStats
+from dtcc.run import LogRows, RunDir
+from dtcc.workspace import resolve_grammar
+
+__all__ = ["build_team", "finish_team", "team_plot"]
+
+
+def _agent(name: str, best: AgentBest, task: MultiAgentTask) -> Agent:
+    tree = parse(best.phenotype, task.signature)
+    table = {}
+    for leaf in leaves(tree):
+        if isinstance(leaf.output, Learned):
+            q = best.leaves.q[leaf.id]
+            table[leaf.id] = LeafStats(q.index(max(q)), tuple(q), tuple(best.leaves.visits[leaf.id]))
+    metrics = {"fitness": best.fitness, "generation": float(best.generation),
+               "complexity_M": complexity(tree), "depth": float(depth(tree)),
+               "splits": float(splits(tree)), "leaves": float(len(leaves(tree)))}
+    return Agent(name, tree, table, metrics, best.phenotype, tuple(best.genotype))
+
+
+def build_team(config: TeamConfig, bests: Sequence[AgentBest | None], command: str) -> Team:
+    """The team of every seat's best (an error if a seat never had a valid tree)."""
+    task = get_task(config.task.env, config.test.max_cycles)
+    if any(b is None for b in bests):
+        raise ConfigError("team", "a population found no valid individual; the genotype may "
+                          "be too short for the grammar")
+    agents = tuple(_agent(name, b, task) for name, b in zip(task.team, bests, strict=True)
+                   if b is not None)
+    path = resolve_grammar(config.grammar.path, config.base_dir)
+    provenance = {"grammar": path.name, "command": command, "mode": config.team.mode,
+                  "grammar_sha256": hashlib.sha256(path.read_bytes()).hexdigest(),
+                  "seed": config.run.seed, "generations": config.run.generations}
+    return Team(task, agents, {}, provenance)
+
+
+def team_plot(path: Path, rows: LogRows, title: str) -> Path:
+    """Max and mean fitness per generation (thesis Figure 6.3), and the teams' kills."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib import pyplot as plt
+
+    gens = [int(r["generation"]) for r in rows]
+    fig, ax = plt.subplots(figsize=(7, 4), dpi=110)
+    ax.plot(gens, [r["best"] for r in rows], label="max", color="tab:blue", linewidth=2)
+    ax.plot(gens, [r["mean"] for r in rows], label="mean (valid)", color="tab:orange")
+    ax.set_xlabel("generation")
+    ax.set_ylabel("fitness (70th percentile of returns)")
+    kills = ax.twinx()
+    kills.plot(gens, [r["kills_mean"] for r in rows], color="tab:red", linestyle=":",
+               label="mean team kills")
+    kills.set_ylabel("team kills per episode")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    fig.legend(loc="lower right")
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
+def finish_team(config: TeamConfig, run_dir: RunDir, bests: Sequence[AgentBest | None],
+                rows: LogRows, command: str) -> Team:
+    """Build, test and write the final team and the figure; the tested team."""
+    team = build_team(config, bests, command)
+    metrics, visits = test_team(team, config.test.episodes, config.run.seed,
+                                config.test.max_cycles)
+    team = with_coverage(team, visits)
+    team = Team(team.task, team.agents, metrics, team.provenance)
+    team.save(run_dir.file("best.team.json"))
+    team_plot(run_dir.plot, rows, f"{team.task.id} ({config.team.mode})")
+    return team

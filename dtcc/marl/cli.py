@@ -44,9 +44,12 @@ def evolve_command(config: str | Path, out: str | None, *, resume: bool, force: 
                    command: str, console: Console) -> Team:
     """Evolve a team from a TOML file (progress on stderr), test it and write its files."""
     cfg = load_team_config(config)
-    run = {k: v for k, v in {"out": out, "workers": workers, "seed": seed,
-                             "generations": generations}.items() if v is not None}
-    cfg = replace(cfg, run=replace(cfg.run, **run))
+    run = cfg.run
+    run = replace(run, out=out) if out is not None else run
+    run = replace(run, workers=workers) if workers is not None else run
+    run = replace(run, seed=seed) if seed is not None else run
+    run = replace(run, generations=generations) if generations is not None else run
+    cfg = replace(cfg, run=run)
     reporter = ConsoleReporter(Console(stderr=True, quiet=console.quiet))
     with RunDir(cfg.run.out) as run_dir:
         outcome = evolve_team(cfg, run_dir, resume=resume, force=force, reporter=reporter)

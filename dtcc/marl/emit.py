@@ -10,29 +10,18 @@ the emitted code and the reference agree exactly. The rule sheet is ``dtcc.marl.
 from __future__ import annotations
 
 from collections.abc import Callable
+from functools import partial
 from typing import Any
 
 from dtcc.emit.common import C_SYNTAX, PYTHON_SYNTAX, environment, nest, version
 from dtcc.emit.exprs import Used, c_compare, python_compare
 from dtcc.emit.names import C_RESERVED, PYTHON_RESERVED, check_identifier, one_line
 from dtcc.errors import DtccError
-from dtcc.ir.limits import check_depth
-from dtcc.ir.nodes import Action, Leaf, Tree
+from dtcc.ir.nodes import Action, Compare, Leaf
 from dtcc.marl.sheet import role, rule_sheet
-from dtcc.marl.team import Team
-from dtcc.rl import resolve_leaves
+from dtcc.marl.team import Team, resolved_trees
 
 __all__ = ["TARGETS", "render_team", "resolved_trees"]
-
-
-def resolved_trees(team: Team) -> list[Tree]:
-    """Every agent's tree with learned leaves fixed to their recorded actions."""
-    trees = []
-    for agent in team.agents:
-        tree = resolve_leaves(agent.tree, {k: s.action for k, s in agent.leaves.items()})
-        check_depth(tree, f"{agent.name}.tree")
-        trees.append(tree)
-    return trees
 
 
 def _leaf(team: Team, end: str, comment: Callable[[str], str]) -> Callable[[Leaf], list[str]]:
@@ -44,17 +33,31 @@ def _leaf(team: Team, end: str, comment: Callable[[str], str]) -> Callable[[Leaf
     return leaf
 
 
+def _x(i: int) -> str:
+    return f"x[{i}]"
+
+
+def _py_test(test: Compare, used: Used) -> str:
+    return python_compare(test, _x, used)
+
+
+def _c_test(test: Compare, used: Used) -> str:
+    return c_compare(test, _x, used)
+
+
 def _trees(team: Team, language: str) -> list[dict[str, Any]]:
     out = []
     for k, (agent, tree) in enumerate(zip(team.agents, resolved_trees(team), strict=True)):
-        used = Used()
+        used = Used()  # orthogonal tests need no helper; other grammars are refused below
         if language == "python":
-            body = nest(tree, PYTHON_SYNTAX,
-                        lambda t: python_compare(t, lambda i: f"x[{i}]", used),
+            body = nest(tree, PYTHON_SYNTAX, partial(_py_test, used=used),
                         _leaf(team, "", lambda w: f"# {one_line(w)}"))
         else:
-            body = nest(tree, C_SYNTAX, lambda t: c_compare(t, lambda i: f"x[{i}]", used),
+            body = nest(tree, C_SYNTAX, partial(_c_test, used=used),
                         _leaf(team, ";", lambda w: f"/* {one_line(w)} */"))
+        if used.names:
+            raise DtccError(f"{agent.name}.tree", "uses helpers (division, min, max) the team "
+                            "emitters do not lay out; use an orthogonal grammar")
         out.append({"name": one_line(agent.name), "ident": f"agent_{k}", "body": body,
                     "role": one_line(role(team, k))})
     return out

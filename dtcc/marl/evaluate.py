@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Final
+from typing import Final
 
 import numpy as np
 
@@ -102,7 +102,7 @@ class TeamEvaluator:
             return TeamResult(tuple(INVALID for _ in team), tuple(None for _ in team), 0.0, 0)
         results = self.play(team, episode_seeds, job.episodes, learn=True)
         returns = np.array([r.returns for r in results])
-        fitness = tuple(percentile70(returns[:, k]) if m.tree is not None else INVALID
+        fitness = tuple(percentile70(returns[:, k].tolist()) if m.tree is not None else INVALID
                         for k, m in enumerate(team))
         leaves = tuple(None if m.learner is None else
                        LeafData(m.learner.q, m.learner.visits, m.learner.eps) for m in team)

@@ -35,7 +35,8 @@ def _agent(name: str, best: AgentBest, task: MultiAgentTask) -> Agent:
     for leaf in leaves(tree):
         if isinstance(leaf.output, Learned):
             q = best.leaves.q[leaf.id]
-            table[leaf.id] = LeafStats(q.index(max(q)), tuple(q), tuple(best.leaves.visits[leaf.id]))
+            visits = tuple(best.leaves.visits[leaf.id])
+            table[leaf.id] = LeafStats(q.index(max(q)), tuple(q), visits)
     metrics = {"fitness": best.fitness, "generation": float(best.generation),
                "complexity_M": complexity(tree), "depth": float(depth(tree)),
                "splits": float(splits(tree)), "leaves": float(len(leaves(tree)))}

@@ -14,7 +14,7 @@ from dtcc.emit.common import version
 from dtcc.emit.markdown import md
 from dtcc.ir.nodes import Action, Compare, Const, Leaf, Split, Tree, Var
 from dtcc.ir.walk import leaves
-from dtcc.marl.team import Team
+from dtcc.marl.team import Team, resolved_trees
 
 __all__ = ["role", "rule_sheet"]
 
@@ -73,8 +73,6 @@ def _verb(words: str) -> str:
 
 def role(team: Team, k: int, tree: Tree | None = None) -> str:
     """What agent ``k`` mostly does, from its leaves' coverage (or their count)."""
-    from dtcc.marl.emit import resolved_trees
-
     tree = tree if tree is not None else resolved_trees(team)[k]
     share = _coverage(team, k, tree)
     if not any(share.values()):

@@ -20,8 +20,10 @@ from dtcc import __version__
 from dtcc.artifacts import write_json
 from dtcc.errors import DtccError, PolicyError
 from dtcc.ir.jsonio import from_json, to_json
+from dtcc.ir.leaves import resolve_leaves
+from dtcc.ir.limits import check_depth
 from dtcc.ir.nodes import Learned, Tree
-from dtcc.ir.program import Features, InputSpec, Outputs, Program
+from dtcc.ir.program import Features, Outputs, Program
 from dtcc.ir.typecheck import typecheck
 from dtcc.ir.walk import leaves
 from dtcc.marl.task import MultiAgentTask, get_task
@@ -38,7 +40,7 @@ from dtcc.policy_schema import (
     parse,
 )
 
-__all__ = ["FORMAT", "Agent", "Team", "load_team", "loads_team"]
+__all__ = ["FORMAT", "Agent", "Team", "load_team", "loads_team", "resolved_trees"]
 
 FORMAT: Final = "dtcc.team/1"
 
@@ -201,3 +203,13 @@ def load_team(path: str | os.PathLike[str]) -> Team:
     except UnicodeDecodeError:
         raise PolicyError(str(path), "not UTF-8 text") from None
     return loads_team(text, str(path))
+
+
+def resolved_trees(team: Team) -> list[Tree]:
+    """Every agent's tree with learned leaves fixed to their recorded actions."""
+    trees = []
+    for agent in team.agents:
+        tree = resolve_leaves(agent.tree, {k: s.action for k, s in agent.leaves.items()})
+        check_depth(tree, f"{agent.name}.tree")
+        trees.append(tree)
+    return trees

@@ -1,0 +1,45 @@
+"""IQL leaves and the 70th-percentile fitness, against numbers worked out by hand."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from dtcc.errors import ConfigError
+from dtcc.marl.evaluate import percentile70
+from dtcc.marl.iql import IQLParams, Learner
+
+
+def test_epsilon_is_per_leaf_and_floored() -> None:
+    learner = Learner.create(2, 3, IQLParams(), np.random.default_rng(0))
+    for _ in range(400):
+        learner.choose(0, 0.99, 0)
+    assert learner.eps[0] == pytest.approx(0.05)
+    assert learner.eps[1] == 1.0
+    learner.choose(1, 0.5, 2)  # eps was 1: explores with the given random action
+    assert learner.eps[1] == pytest.approx(0.99)
+
+
+def test_update_uses_one_over_visits_and_gamma() -> None:
+    learner = Learner([[0.5, -0.5], [1.0, 0.2]], [[0, 0], [0, 0]], [1.0, 1.0], IQLParams())
+    learner.update(0, 1, 1.0, 1)  # v = 1: Q = r + 0.9 * max Q(next) = 1.9
+    assert learner.q[0][1] == pytest.approx(1.9)
+    learner.update(0, 1, 0.0, None)  # v = 2, death: target 0 -> Q = 1.9 + (0 - 1.9) / 2
+    assert learner.q[0][1] == pytest.approx(0.95)
+    assert learner.visits[0] == [0, 2]
+    assert learner.greedy(1) == 0
+
+
+def test_q_starts_uniform_in_minus_one_one() -> None:
+    q = np.array(Learner.create(50, 21, IQLParams(), np.random.default_rng(1)).q)
+    assert q.min() >= -1 and q.max() <= 1 and q.min() < -0.9 and q.max() > 0.9
+
+
+def test_seventh_decile_midpoint() -> None:
+    assert percentile70([float(v) for v in range(1, 11)]) == 7.5  # between the 7th and 8th
+    assert percentile70([4.0, 0.0, 2.0, 1.0, 3.0]) == 2.5  # rank 2.8: midpoint of 2 and 3
+
+
+def test_bad_iql_values_name_their_key() -> None:
+    with pytest.raises(ConfigError, match="iql.discount"):
+        IQLParams(discount=1.5)

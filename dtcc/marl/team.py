@@ -131,6 +131,8 @@ def _check(doc: Any, source: str) -> dict[str, Any]:
     try:
         DOCUMENT(doc, "document")
     except PolicyError as exc:
+        if exc.where == "document":
+            raise PolicyError(source, exc.what) from None
         where = exc.where.removeprefix("document.")
         raise PolicyError(f"{source}: {where}", exc.what) from None
     assert isinstance(doc, dict)

@@ -9,14 +9,23 @@ from pathlib import Path
 
 import pytest
 
+from dtcc.cli import main
 from dtcc.errors import PolicyError
 from dtcc.marl.team import load_team, loads_team
 from dtcc.marl.testing import KEYS
 
 
 def _dtcc(*args: str) -> subprocess.CompletedProcess[str]:
+    """The real command in a subprocess, as a user runs it."""
     return subprocess.run([sys.executable, "-m", "dtcc.cli", *args], capture_output=True,
                           text=True, timeout=300)
+
+
+def _here(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str, str]:
+    """The same command in this process (no interpreter start-up: magent2 imports slowly)."""
+    status = main(list(args))
+    out = capsys.readouterr()
+    return status, out.out, out.err
 
 
 def test_team_file_round_trips(team_file: Path) -> None:
@@ -47,26 +56,41 @@ def test_bad_team_files_fail_with_one_line(team_file: Path, tmp_path: Path, edit
 
 def test_the_cli_reports_a_bad_team_file_in_one_line(tmp_path: Path) -> None:
     bad = tmp_path / "bad.team.json"
-    bad.write_text('{"format": "dtcc.team/1", "task": 3}')
+    bad.write_text('{"format": "dtcc.team/1", "task": 3, "agents": []}')
     result = _dtcc("test", str(bad), "--episodes", "1")
     assert result.returncode == 2
     assert result.stderr.count("\n") == 1 and result.stderr.startswith("dtcc: error:")
     assert "task" in result.stderr
 
 
-def test_dtcc_test_json_and_random_baseline(team_file: Path) -> None:
+def test_dtcc_test_json_and_random_baseline(team_file: Path,
+                                            capsys: pytest.CaptureFixture[str]) -> None:
     args = ("test", str(team_file), "--episodes", "2", "--max-cycles", "10", "--json")
-    team = json.loads(_dtcc(*args).stdout)
-    random = json.loads(_dtcc(*args, "--baseline", "random").stdout)
+    team = json.loads(_here(capsys, *args)[1])
+    random = json.loads(_here(capsys, *args, "--baseline", "random")[1])
     assert sorted(team) == sorted(random) == sorted(KEYS)
     assert team["episodes"] == random["episodes"] == 2
-    table = _dtcc("test", str(team_file), "--episodes", "1", "--max-cycles", "10").stdout
+    table = _here(capsys, "test", str(team_file), "--episodes", "1", "--max-cycles", "10")[1]
     assert "team kills" in table and "agents' returns" in table
 
 
-def test_simplify_works_per_agent(team_file: Path, tmp_path: Path) -> None:
+def test_simplify_works_per_agent(team_file: Path, tmp_path: Path,
+                                  capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "simple.team.json"
-    result = _dtcc("simplify", str(team_file), "-o", str(out), "--episodes", "2")
-    assert result.returncode == 0, result.stderr
-    assert sum(line.startswith("blue_") for line in result.stdout.splitlines()) == 12
+    status, stdout, stderr = _here(capsys, "simplify", str(team_file), "-o", str(out),
+                                   "--episodes", "2")
+    assert status == 0, stderr
+    assert sum(line.startswith("blue_") for line in stdout.splitlines()) == 12
     assert len(load_team(out).agents) == 12
+
+
+def test_bad_team_configs_fail_with_one_line(tmp_path: Path,
+                                            capsys: pytest.CaptureFixture[str]) -> None:
+    config = tmp_path / "bad.toml"
+    config.write_text('[task]\nkind = "team"\n\n[team]\nmode = "solo"\n')
+    status, _, err = _here(capsys, "evolve", str(config), "--out", str(tmp_path / "run"))
+    assert status == 2
+    assert err.count("\n") == 1 and "team.mode" in err
+    config.write_text('[task]\nkind = "team"\nenv = "nowhere"\n')
+    status, _, err = _here(capsys, "evolve", str(config), "--out", str(tmp_path / "run"))
+    assert status == 2 and err.count("\n") == 1 and "task.env" in err

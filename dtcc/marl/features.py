@@ -7,8 +7,9 @@ magent2's row, column, channel order) that the emitted Python and C are tested a
 ``dtcc.marl.emit`` prints the same computation in each target.
 
 Every face computes the same doubles: observations are widened from float32 exactly, the
-global densities are sums taken cell by cell in row-major order (numpy's ``cumsum`` is
-sequential, unlike ``sum``), and the local densities are integer counts divided once. The
+global densities are sums the reference takes left to right and numpy as a matrix product,
+equal because every such sum of minimap cells is exact (see ``_densities``), and the local
+densities are integer counts divided once. The
 layout facts (channels, the 7×7 minimap bins, allies blocking) are in
 ``specs/battlefield.md``; two inputs one observation does not hold — the live allies and
 the live enemies of the game — are explicit arguments of every face.
@@ -70,38 +71,41 @@ def _bins(obs: NDArray[np.floating]) -> tuple[NDArray[np.int64], NDArray[np.int6
     return bins[:, 0], bins[:, 1]
 
 
-def _sequential(values: Floats) -> Floats:
-    """Left-to-right sum over the last axis (numpy's ``sum`` is pairwise: other bits)."""
-    total = values[..., 0].copy()
-    for k in range(1, values.shape[-1]):
-        total += values[..., k]
-    return total
+def _region_masks() -> Floats:
+    """``[by, bx]`` → the ``(4, 169)`` 0/1 masks of above, left, right, below that bin."""
+    rows, cols = np.repeat(_INDEX, 13), np.tile(_INDEX, 13)
+    masks = np.zeros((13, 13, 4, 169), dtype=np.float64)
+    for by in range(13):
+        for bx in range(13):
+            masks[by, bx] = [rows < by, cols < bx, cols > bx, rows > by]
+    return masks
+
+
+_MASKS: Final = _region_masks()
+_LOCAL: Final = _MASKS[_CENTRE, _CENTRE].T.copy()
+"""``(169, 4)``: view rows 0–5, columns 0–5, columns 7–12, rows 7–12 (local densities)."""
 
 
 def _densities(obs: NDArray[np.floating], bx: NDArray[np.int64], by: NDArray[np.int64],
                allies: Floats) -> Floats:
-    """Above, left, same, right, below of both cleaned minimaps: ``(n, 2, 5)``.
+    """Above, left, same, right, below of both minimaps: ``(n, 2, 5)``.
 
-    Cleaning removes the agent's own marker (and, for its team, its own share) from its bin,
-    clipped at 0. Row totals (columns summed left to right) are summed top to bottom for
-    above/below, column totals (rows summed top to bottom) left to right for left/right.
-    Masked-out lines are multiplied by 0 (values are finite and >= 0, so exactly 0), so
-    every sum is the reference's to the last bit.
+    The own bin is cleaned (its marker, and for the own team its own share, removed,
+    clipped at 0); it lies in none of the four half-planes, so those are sums of raw cells
+    only, taken here as one masked matrix product. The reference sums left to right;
+    both give the same double because every such sum is exact: magent2's minimap cells are
+    float32 fractions of at most 12 live agents (>= 1/12, so multiples of 2**-27) or 0,
+    and their totals stay below 2**9, well inside a double's 53 bits (the tests check the
+    two faces bit for bit on recorded observations).
     """
     n = len(obs)
-    grid = np.moveaxis(obs[:, :, :, _MINIMAPS], 3, 1).astype(np.float64)  # (n, 2, 13, 13)
-    agents = np.arange(n)
+    grid = obs[:, :, :, _MINIMAPS].reshape(n, 169, 2).astype(np.float64)
+    sums = np.matmul(_MASKS[by, bx], grid)  # (n, 4, 2)
     own = np.stack([1.0 + 1.0 / allies, np.ones(n)], axis=1)
-    grid[agents, :, by, bx] = np.maximum(grid[agents, :, by, bx] - own, 0.0)
-    rows = _sequential(grid)
-    cols = _sequential(np.swapaxes(grid, 2, 3))
-    lines = np.stack([rows, cols, cols, rows], axis=2)  # (n, 2, 4, 13)
-    masks = np.stack([_INDEX < by[:, None], _INDEX < bx[:, None], _INDEX > bx[:, None],
-                      _INDEX > by[:, None]], axis=1)[:, None, :, :]
-    sums = _sequential(lines * masks)
     out = np.empty((n, 2, 5), dtype=np.float64)
-    out[:, :, :2], out[:, :, 3:] = sums[:, :, :2], sums[:, :, 2:]
-    out[:, :, 2] = grid[agents, :, by, bx]
+    out[:, :, 2] = np.maximum(grid[np.arange(n), by * 13 + bx, :] - own, 0.0)
+    out[:, :, 0], out[:, :, 1] = sums[:, 0, :], sums[:, 1, :]
+    out[:, :, 3], out[:, :, 4] = sums[:, 2, :], sums[:, 3, :]
     return out
 
 
@@ -120,7 +124,6 @@ def battlefield_features(observations: NDArray[np.floating], allies: NDArray[np.
     out = np.empty((n, N_FEATURES), dtype=np.float64)
     if n == 0:
         return out
-    c = _CENTRE
     near = obs[:, _NEAR_R, _NEAR_C, :]
     out[:, :12] = (near[:, :, 0] > 0) | ((near[:, :, 1] > 0) & (near[:, :, 2] > 0))
     foe = (obs[:, :, :, 4] > 0) & (obs[:, :, :, 5] > 0)
@@ -128,10 +131,7 @@ def battlefield_features(observations: NDArray[np.floating], allies: NDArray[np.
     mates = np.maximum(np.asarray(allies, dtype=np.float64), 1.0)
     out[:, 12:22] = _densities(obs, bx, by, mates).reshape(n, 10)
     divisor = np.maximum(np.asarray(enemies, dtype=np.float64), 1.0)
-    per_row, per_col = foe.sum(axis=2), foe.sum(axis=1)
-    counts = np.stack([per_row[:, :c].sum(axis=1), per_col[:, :c].sum(axis=1),
-                       per_col[:, c + 1:].sum(axis=1), per_row[:, c + 1:].sum(axis=1)],
-                      axis=1).astype(np.float64)
+    counts = np.matmul(foe.reshape(n, 169).astype(np.float64), _LOCAL)  # exact integers
     out[:, 22:26] = counts / divisor[:, None]
     out[:, 26:] = foe[:, _NEAR_R[4:], _NEAR_C[4:]]
     return out

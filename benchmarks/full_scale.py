@@ -43,7 +43,7 @@ def run_seed(config: Path, seed: int) -> dict[str, Any]:
     out = ROOT / config.stem / f"s{seed}"
     generations = tomllib.loads(config.read_text())["run"]["generations"]
     seconds, kind = None, "wall"
-    if not ((out / "log.csv").is_file() and
+    if not ((out / "best.policy.json").is_file() and
             read_run(out)["generations_logged"] == generations + 1):
         resume = ["--resume"] if (out / "checkpoint.json").is_file() else []
         seconds = round(dtcc_evolve(config, seed, out, "--workers", "1", *resume), 1)

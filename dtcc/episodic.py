@@ -12,17 +12,18 @@ from __future__ import annotations
 import statistics
 from collections.abc import Callable
 from dataclasses import dataclass, replace
-from typing import Any, Protocol
+from typing import Any, NamedTuple, Protocol
 
 import numpy as np
 
 from dtcc.config import RunConfig, dump_toml
 from dtcc.errors import DtccError
+from dtcc.ge.direct import DirectMapper
 from dtcc.grammar import Grammar
 from dtcc.ir import parse
 from dtcc.ir.limits import DepthError
 from dtcc.ir.nodes import Tree
-from dtcc.ir.program import Features
+from dtcc.ir.program import Features, Signature
 from dtcc.rl import (
     INVALID_FITNESS,
     ActionTable,
@@ -37,7 +38,7 @@ from dtcc.tasks import TaskSpec
 from dtcc.workspace import grammar_for, task_for
 
 __all__ = ["LOG_COLUMNS", "Best", "EpisodicGenerations", "Evaluation", "FitnessWorker", "Job",
-           "Mapper", "TreeCache", "fingerprint", "log_row", "open_run", "read_best",
+           "Mapped", "Mapper", "TreeCache", "fingerprint", "log_row", "open_run", "read_best",
            "run_episodic"]
 
 LOG_COLUMNS = ("generation", "best", "mean", "median", "valid_share", "evaluations",
@@ -49,11 +50,29 @@ class Job:
     """One fitness evaluation: a phenotype (None for an invalid genotype) and its seed.
 
     ``table`` is the action set a continuous task's slots index (co-evolution), else None.
+    ``tree`` is the phenotype's tree when the parent built it directly (else the worker
+    parses ``phenotype``).
     """
 
     phenotype: str | None
     seed: np.random.SeedSequence
     table: ActionTable | None = None
+    tree: Tree | None = None
+
+    @staticmethod
+    def of(mapped: Mapped | None, seed: np.random.SeedSequence,
+           table: ActionTable | None = None) -> Job:
+        """The job evaluating a mapped genotype (None: an invalid one)."""
+        if mapped is None:
+            return Job(None, seed, table)
+        return Job(mapped.phenotype, seed, table, mapped.tree)
+
+
+class Mapped(NamedTuple):
+    """A genotype's phenotype text and, when the parent built it directly, its tree."""
+
+    phenotype: str
+    tree: Tree | None
 
 
 @dataclass(frozen=True, slots=True)
@@ -86,7 +105,7 @@ class FitnessWorker:
         """Train the job's tree and report its fitness (−1000 for an invalid genotype)."""
         if job.phenotype is None:
             return Evaluation(INVALID_FITNESS)
-        tree = self._trees(job.phenotype)
+        tree = job.tree if job.tree is not None else self._trees(job.phenotype)
         if tree is None:  # deeper than dtcc.ir.limits: not a tree any target can hold
             return Evaluation(INVALID_FITNESS)
         result: TrainResult = self._evaluator.train(tree, job.seed, job.table)
@@ -136,15 +155,24 @@ def better(result: Evaluation, best: Best | None) -> bool:
 
 
 class Mapper:
-    """Genotype → phenotype text in the parent; parsing happens in the workers."""
+    """Genotype → phenotype text (and, where the grammar allows, its tree) in the parent.
 
-    def __init__(self, grammar: Grammar, max_wraps: int) -> None:
+    With ``task`` and a grammar of the thesis' shape, ``dtcc.ge.direct`` builds the tree in
+    the same derivation walk, so workers need not read the text back; otherwise the tree is
+    None and the workers parse the text (``TreeCache``).
+    """
+
+    def __init__(self, grammar: Grammar, max_wraps: int, task: Signature | None = None) -> None:
         self.grammar, self.max_wraps = grammar, max_wraps
+        self.direct = None if task is None else DirectMapper.of(grammar, task)
 
-    def __call__(self, genotype: np.ndarray[Any, Any]) -> str | None:
+    def __call__(self, genotype: np.ndarray[Any, Any]) -> Mapped | None:
         """The phenotype, or None for a genotype that maps to nothing."""
+        if self.direct is not None:
+            built = self.direct(genotype, self.max_wraps)
+            return None if built is None else Mapped(*built)
         mapping = self.grammar.map(genotype, max_wraps=self.max_wraps)
-        return None if mapping is None else mapping.phenotype
+        return None if mapping is None else Mapped(mapping.phenotype, None)
 
 
 class TreeCache:
@@ -240,7 +268,7 @@ def run_episodic(config: RunConfig, run_dir: RunDir, kind: str,
     """
     if grammar is None:
         grammar = grammar_for(config, task_for(config))
-    mapper = Mapper(grammar, config.grammar.max_wraps)
+    mapper = Mapper(grammar, config.grammar.max_wraps, task_for(config).signature)
     saved = open_run(config, run_dir, kind, resume=resume, force=force)
     # Compiled once here, so forked workers inherit the kernels instead of compiling them.
     warm_up(config.fitness.backend, task_for(config), Features(config.task.features))

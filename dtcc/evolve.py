@@ -68,13 +68,13 @@ class DiscreteGenerations:
         rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(_GE, index)))
         genotypes = self.ge.pending() if self.ge.awaiting_fitness else self.ge.ask(rng)
         mapped = [self.mapper(g) for g in genotypes]
-        jobs = [Job(m, np.random.SeedSequence(seed, spawn_key=(_INDIVIDUAL, index, i)))
+        jobs = [Job.of(m, np.random.SeedSequence(seed, spawn_key=(_INDIVIDUAL, index, i)))
                 for i, m in enumerate(mapped)]
         results: list[Evaluation] = map_jobs(executor, jobs, on_result=on_result)
         self.ge.tell([r.fitness for r in results])
         for result, m, genotype in zip(results, mapped, genotypes, strict=True):
             if m is not None and better(result, self.best):
-                self.best = Best(result.fitness, [int(c) for c in genotype], m, index,
+                self.best = Best(result.fitness, [int(c) for c in genotype], m.phenotype, index,
                                  result.q, result.visits)
         return log_row(self.ge.fitness.tolist(), results)
 

@@ -30,6 +30,7 @@ from dtcc.episodic import (
     Best,
     Evaluation,
     Job,
+    Mapped,
     Mapper,
     better,
     log_row,
@@ -66,13 +67,13 @@ def _rng(seed: int, *key: int) -> np.random.Generator:
 
 
 def _update_best(best: Best | None, pairs: list[Pair], results: list[Evaluation],
-                 mapped: list[str | None], genotypes: list[Any],
+                 mapped: list[Mapped | None], genotypes: list[Any],
                  sets: list[ActionTable], generation: int) -> Best | None:
     """The best pair so far: a pair must beat the incumbent strictly (earlier pairs win ties)."""
     for (t, s), result in zip(pairs, results, strict=True):
         m = mapped[t]
         if m is not None and better(result, best):
-            best = Best(result.fitness, [int(c) for c in genotypes[t]], m, generation,
+            best = Best(result.fitness, [int(c) for c in genotypes[t]], m.phenotype, generation,
                         result.q, result.visits, sets[s])
     return best
 
@@ -106,7 +107,7 @@ class CoevoGenerations:
         mapped = [self.mapper(g) for g in genotypes]
         pairs = make_pairs(len(genotypes), len(sets), self.params.n_pairs,
                            _rng(seed, _PAIRING, index))
-        jobs = [Job(mapped[t], np.random.SeedSequence(seed, spawn_key=(_PAIR, index, p)),
+        jobs = [Job.of(mapped[t], np.random.SeedSequence(seed, spawn_key=(_PAIR, index, p)),
                     sets[s]) for p, (t, s) in enumerate(pairs)]
         results: list[Evaluation] = map_jobs(executor, jobs, on_result=on_result)
         tree_fitness, set_fitness = pair_fitness(

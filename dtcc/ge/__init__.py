@@ -1,9 +1,11 @@
 """Grammatical Evolution over fixed-length integer genotypes, told fitness by its caller.
 
-The GE layer knows nothing of grammars, trees or environments: it breeds genotypes
+The search knows nothing of grammars, trees or environments: it breeds genotypes
 (:mod:`dtcc.ge.genotype`) with the operators of thesis chapter 3.2
 (:mod:`dtcc.ge.operators`) and keeps the population in an ask/tell object
-(:mod:`dtcc.ge.search`) that holds no random generator of its own.
+(:mod:`dtcc.ge.search`) that holds no random generator of its own. The one module that
+joins genotypes to grammars and trees is :mod:`dtcc.ge.direct`, the mapping that builds a
+phenotype's IR tree in the derivation walk itself.
 """
 
 from dtcc.ge.genotype import Genotype, Population, as_population, random_population

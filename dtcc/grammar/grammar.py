@@ -64,6 +64,11 @@ class Grammar:
         """
         return self._compiled.run(genotype, max_wraps, consume_unit)
 
+    @property
+    def compiled(self) -> Compiled:
+        """The integer tables the mapping runs on (for ``dtcc.ge.direct``'s shared walk)."""
+        return self._compiled
+
     def stats(self, consume_unit: bool = True) -> GrammarStats:
         """Size figures; the expected codon count is exact (branching-process analysis)."""
         return GrammarStats(

@@ -30,7 +30,7 @@ from dtcc.grammar.model import (
     Terminal,
 )
 
-__all__ = ["Compiled", "compile_rules"]
+__all__ = ["Compiled", "Cursor", "compile_rules"]
 
 Item = int | str
 Entry = tuple[str, tuple[Item, ...]]
@@ -70,6 +70,37 @@ def _entry(alternative: Alternative, index: dict[str, int]) -> Entry:
     return prefix, rest
 
 
+class Cursor:
+    """Where a derivation is in its genotype: the next codon, reads so far, restarts so far."""
+
+    __slots__ = ("at", "codons", "consume_unit", "max_wraps", "used", "wraps")
+
+    def __init__(self, genotype: Sequence[int] | np.ndarray, max_wraps: int = 0,
+                 consume_unit: bool = True) -> None:
+        self.codons: Sequence[int] = (
+            genotype.tolist() if isinstance(genotype, np.ndarray) else genotype)
+        self.max_wraps, self.consume_unit = max_wraps, consume_unit
+        self.at = self.used = self.wraps = 0
+
+    def choose(self, size: int) -> int | None:
+        """The choice among ``size`` alternatives the next codon makes (None: ran out).
+
+        The same reading rule as ``Compiled.expand``: one codon per expansion, a unit rule
+        reads none unless ``consume_unit``, and reading may restart ``max_wraps`` times.
+        """
+        if size == 1 and not self.consume_unit:
+            return 0
+        if self.at == len(self.codons):
+            if self.wraps >= self.max_wraps or not self.codons:
+                return None
+            self.wraps += 1
+            self.at = 0
+        k = self.codons[self.at] % size
+        self.at += 1
+        self.used += 1
+        return k
+
+
 # A sampling block: choices offset .. offset+count-1, all of the same minimum height.
 Block = tuple[int, int, int]
 
@@ -87,12 +118,24 @@ class Compiled:
         self, genotype: Sequence[int] | np.ndarray, max_wraps: int = 0, consume_unit: bool = True
     ) -> Mapping | None:
         """Map a genotype; ``None`` when it runs out (after ``max_wraps`` restarts)."""
-        codons = genotype.tolist() if isinstance(genotype, np.ndarray) else genotype
-        sizes, tables = self.sizes, self.tables
-        stack: list[Item] = [self.start]
+        cursor = Cursor(genotype, max_wraps, consume_unit)
         out: list[str] = []
+        if not self.expand(self.start, cursor, out):
+            return None
+        return Mapping("".join(out), cursor.used, cursor.wraps)
+
+    def expand(self, rule: int, cursor: Cursor, out: list[str]) -> bool:
+        """Derive ``rule`` leftmost from the cursor's codons, appending its terminals to ``out``.
+
+        False when the codons run out. ``run`` is this from the start rule; the direct
+        genotype-to-IR builder (``dtcc.ge.direct``) calls it for the sub-derivations it
+        reads as text, sharing one cursor so codons are read exactly as ``run`` reads them.
+        """
+        codons, max_wraps, consume_unit = cursor.codons, cursor.max_wraps, cursor.consume_unit
+        sizes, tables = self.sizes, self.tables
+        stack: list[Item] = [rule]
         pop, push, emit = stack.pop, stack.extend, out.append
-        length, i, used, wraps = len(codons), 0, 0, 0
+        length, i, used, wraps = len(codons), cursor.at, cursor.used, cursor.wraps
         while stack:
             symbol = pop()
             if symbol.__class__ is str:
@@ -104,7 +147,7 @@ class Compiled:
             else:
                 if i == length:
                     if wraps >= max_wraps or length == 0:
-                        return None
+                        return False
                     wraps += 1
                     i = 0
                 k = codons[i] % size
@@ -115,7 +158,8 @@ class Compiled:
                 emit(prefix)
             if rest:
                 push(rest)
-        return Mapping("".join(out), used, wraps)
+        cursor.at, cursor.used, cursor.wraps = i, used, wraps
+        return True
 
     def sample(
         self, rng: np.random.Generator, max_depth: int, consume_unit: bool = True

@@ -17,6 +17,7 @@ still compiled, one small function each, so no tree is too deep.
 
 from __future__ import annotations
 
+import math
 from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -38,7 +39,7 @@ MAX_NESTED_DEPTH: Final = 80
 
 _TEMP_BASE: Final = 1 << 40  # Var indices at or above this name lifted division temporaries
 _CACHE_SIZE: Final = 4096
-_cache: OrderedDict[tuple[Tree, int | None], TreeFunction] = OrderedDict()
+_cache: OrderedDict[tuple[Tree, int | None, tuple[int, ...]], TreeFunction] = OrderedDict()
 
 
 def _var(index: int) -> str:
@@ -194,8 +195,8 @@ def compile_tree(tree: Tree, n_inputs: int | None = None) -> TreeFunction:
     Raises:
         IRError: The tree reads an input the task does not have.
     """
-    key = (tree, n_inputs)
     try:
+        key = (tree, n_inputs, _negative_zeros(tree))
         cached = _cache.get(key)
     except RecursionError:  # hashing recurses; a tree thousands deep is simply not cached
         return _build(tree, n_inputs)
@@ -222,6 +223,31 @@ def _build(tree: Tree, n_inputs: int | None) -> TreeFunction:
         exec(code, namespace)
         return namespace["policy"]  # type: ignore[return-value]
     return _table_policy(tree, n_inputs)
+
+
+def _negative_zeros(tree: Tree) -> tuple[int, ...]:
+    """Where ``-0.0`` constants sit, in a fixed walk over the tests' constants.
+
+    Trees compare by value and ``Const(-0.0) == Const(0.0)``, but ``x / -0.0`` is ``-inf``
+    where ``x / 0.0`` is ``inf``: without this the cache would hand one tree the other's
+    function (hypothesis found it).
+    """
+    found, at = [], 0
+    for split in splits(tree):
+        stack: list[Expr] = [split.test.left, split.test.right]
+        while stack:
+            match stack.pop():
+                case Const(value=value):
+                    if value == 0.0 and math.copysign(1.0, value) < 0:
+                        found.append(at)
+                    at += 1
+                case Neg(operand=operand):
+                    stack.append(operand)
+                case BinOp(left=left, right=right):
+                    stack += (left, right)
+                case Call(args=args):
+                    stack.extend(args)
+    return tuple(found)
 
 
 def clear_cache() -> None:

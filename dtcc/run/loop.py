@@ -4,8 +4,13 @@ A run kind supplies a :class:`Generations` object (its Search and Evaluator comp
 call runs one generation) and this loop does the rest the same way for all of them: a
 checkpoint after every generation, the wall-clock column carried across resumes, progress
 callbacks, and Ctrl-C handling (the first finishes the generation and its checkpoint, the
-second stops at once). Because every random draw of a kind is keyed by (seed, generation,
-individual), a resumed run ends identical to an uninterrupted one.
+second stops at once). A checkpoint is written after the first generation of a session, then
+whenever ``CHECKPOINT_SECONDS`` have passed since the last one, and after the last
+generation or a requested stop: with the native backend a CartPole generation takes ~0.1 s
+and writing its population as JSON every time cost a fifth of the run, while a hard kill
+now loses at most those seconds of work (``--resume`` continues from the last checkpoint).
+Because every random draw of a kind is keyed by (seed, generation, individual), a resumed
+run ends identical to an uninterrupted one.
 """
 
 from __future__ import annotations
@@ -21,7 +26,10 @@ from typing import Any, Generic, Protocol, TypeVar
 from dtcc.errors import DtccError
 from dtcc.run.rundir import LogRows, RunDir
 
-__all__ = ["Generations", "Reporter", "RunOutcome", "StopFlag", "drive"]
+__all__ = ["CHECKPOINT_SECONDS", "Generations", "Reporter", "RunOutcome", "StopFlag", "drive"]
+
+CHECKPOINT_SECONDS = 2.0
+"""Most seconds of finished generations a hard kill (SIGKILL, power loss) can lose."""
 
 B = TypeVar("B")
 
@@ -65,7 +73,7 @@ class Reporter:
         """Called as evaluations of the current generation finish."""
 
     def generation(self, row: dict[str, Any], summary: str) -> None:
-        """Called after each generation's checkpoint is written."""
+        """Called after each generation (after its checkpoint, when one was due)."""
 
     def stop(self) -> None:
         """Called when the loop ends, normally or not."""
@@ -97,7 +105,8 @@ class StopFlag:
 
 def drive(steps: Generations, run_dir: RunDir, rows: LogRows, total: int,
           executor: Callable[[], Executor], reporter: Reporter | None = None,
-          clock: Callable[[], float] = time.monotonic) -> bool:
+          clock: Callable[[], float] = time.monotonic,
+          checkpoint_every: float = CHECKPOINT_SECONDS) -> bool:
     """Run generations until ``total`` are done or Ctrl-C; whether the run finished.
 
     ``rows`` (the log so far, from the checkpoint) is extended in place. ``executor``
@@ -109,16 +118,24 @@ def drive(steps: Generations, run_dir: RunDir, rows: LogRows, total: int,
                         f"{len(rows)} rows but its search is at generation {steps.done()})")
     elapsed0 = float(rows[-1]["seconds"]) if rows else 0.0
     started = clock()
+    saved_at: float | None = None
+    unsaved = False
     reporter.start(total, len(rows), steps.per_generation)
     try:
         with StopFlag() as stop, executor() as pool:
             while len(rows) < total and not stop.requested:
                 generation = len(rows)
                 row = {"generation": generation, **steps.step(pool, reporter.evaluated)}
-                row["seconds"] = round(elapsed0 + clock() - started, 3)
+                now = clock()
+                row["seconds"] = round(elapsed0 + now - started, 3)
                 rows.append(row)
-                run_dir.save(steps.state(), rows)
+                unsaved = True
+                if saved_at is None or now - saved_at >= checkpoint_every:
+                    run_dir.save(steps.state(), rows)
+                    saved_at, unsaved = now, False
                 reporter.generation(row, steps.summary(row))
+            if unsaved:  # the last generation, or the one a Ctrl-C let finish
+                run_dir.save(steps.state(), rows)
     finally:
         reporter.stop()
     return len(rows) >= total

@@ -111,3 +111,17 @@ def test_very_deep_tree_is_compiled_without_the_cache() -> None:
         value, bound = obs[test.left.index], test.right.value
         leaf = leaf.then if (value < bound if test.op == "<" else value >= bound) else leaf.other
     assert policy(obs) == leaf.id
+
+
+def test_the_cache_tells_a_negative_zero_divisor_from_a_positive_one() -> None:
+    """``Const(-0.0) == Const(0.0)``, yet ``1 / -0.0 < 0`` and ``1 / 0.0 > 0``."""
+    def tree(zero: float) -> Tree:
+        return Split(Compare("<", BinOp("/", Var(0), Const(zero)), Const(0.0)),
+                     Leaf(0, Learned()), Leaf(1, Learned()))
+
+    closure.clear_cache()
+    positive, negative = tree(0.0), tree(-0.0)
+    assert positive == negative  # the trap: equal as values
+    obs = (1.0,)
+    assert compile_tree(positive, 1)(obs) == interpret(positive, obs).id == 1
+    assert compile_tree(negative, 1)(obs) == interpret(negative, obs).id == 0

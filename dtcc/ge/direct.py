@@ -1,0 +1,296 @@
+"""Genotype → typed IR tree in one derivation walk, with the phenotype text as a by-product.
+
+With the native backend a fitness evaluation costs less than reading its phenotype: a
+1024-codon CartPole phenotype is ~50 nested splits of text that ``dtcc.ir.parse`` tokenises
+and reads again for every individual. Yet the grammar already says where each split starts
+and ends. This builder walks the same leftmost derivation as ``Grammar.map`` (sharing its
+codon cursor, so codons are read identically) and builds the splits itself; only each
+split's *test* is derived as text and read by ``dtcc.ir.parse``, through a cache, because
+tests repeat across a population and its offspring far more than whole trees do.
+
+It applies when the grammar's tree rules have the thesis' shape, i.e. every alternative of
+a rule reached in tree position is one of
+
+* ``<other tree rule>`` alone;
+* ``if <test rule> then <tree rule> else <tree rule>`` (whitespace around the keywords);
+* terminal text that reads as one leaf (``leaf``, ``action(2)``, ...).
+
+For any other grammar ``DirectMapper.of`` returns None and callers keep the text path. Where
+it applies, the tree is exactly what ``dtcc.ir.parse`` gives for the phenotype text (the
+test texts are read in the context that the parser would read them in, with the same checks);
+anything unusual (a test that does not read, a tree nested too deep) returns the text with
+no tree, so the text path produces its usual result or message. ``tests/ge/test_direct.py``
+compares the two on random and mutated genotypes of every shipped grammar.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Final
+
+import numpy as np
+
+from dtcc.errors import DtccError
+from dtcc.grammar import Grammar
+from dtcc.grammar.mapping import Cursor
+from dtcc.grammar.model import Alternative, Listed, NonTerminal, Terminal
+from dtcc.ir.limits import MAX_SPLIT_DEPTH
+from dtcc.ir.nodes import Compare, Leaf, Output, Split, Tree
+from dtcc.ir.parse import parse
+from dtcc.ir.program import Signature
+
+__all__ = ["DirectMapper"]
+
+_IF: Final = re.compile(r"\s*if\s+")
+_THEN: Final = re.compile(r"\s+then\s+")
+_ELSE: Final = re.compile(r"\s+else\s+")
+_CACHE_LIMIT: Final = 200_000
+
+
+@dataclass(frozen=True, slots=True)
+class _Pass:
+    """``<rule>`` alone: the derivation continues in another tree rule."""
+
+    rule: int
+
+
+@dataclass(frozen=True, slots=True)
+class _If:
+    """``if <test> then <then> else <other>``, with the terminal texts as written."""
+
+    lead: str
+    test: int
+    then_text: str
+    then: int
+    else_text: str
+    other: int
+
+
+@dataclass(frozen=True, slots=True)
+class _Leaf:
+    """Terminal text that reads as one leaf: its output (the id comes from its position)."""
+
+    text: str
+    output: Output
+
+
+_Plan = _Pass | _If | _Leaf
+
+
+class DirectMapper:
+    """Builds the tree of a genotype directly for grammars of the thesis' shape."""
+
+    def __init__(self, grammar: Grammar, task: Signature,
+                 plans: dict[int, tuple[_Plan, ...]]) -> None:
+        self.grammar, self.task, self.plans = grammar, task, plans
+        self.start = list(grammar.rules).index(grammar.start)
+        self._tests: dict[str, Compare | None] = {}
+        self._shapes = {plan.test: _shape(grammar, plan.test) for rule in plans.values()
+                        for plan in rule if isinstance(plan, _If)}
+        self._chosen: dict[tuple[int, ...], tuple[str, Compare | None]] = {}
+
+    @staticmethod
+    def of(grammar: Grammar, task: Signature) -> DirectMapper | None:
+        """The builder for ``grammar``, or None when its tree rules have another shape."""
+        index = {name: i for i, name in enumerate(grammar.rules)}
+        plans: dict[int, tuple[_Plan, ...]] = {}
+        todo = [grammar.start]
+        while todo:
+            name = todo.pop()
+            if index[name] in plans:
+                continue
+            segments = grammar.rules[name].choices.segments
+            if not all(isinstance(s, Listed) for s in segments):
+                return None  # a numeric grid in tree position
+            alternatives = [a for s in segments if isinstance(s, Listed) for a in s.alternatives]
+            rule_plans = [_plan(a, index, task) for a in alternatives]
+            if any(p is None for p in rule_plans):
+                return None
+            plans[index[name]] = tuple(p for p in rule_plans if p is not None)
+            for p in plans[index[name]]:
+                if isinstance(p, _Pass):
+                    todo.append(list(grammar.rules)[p.rule])
+                elif isinstance(p, _If):
+                    todo += [list(grammar.rules)[p.then], list(grammar.rules)[p.other]]
+        return DirectMapper(grammar, task, plans)
+
+    def __call__(self, genotype: Sequence[int] | np.ndarray,
+                 max_wraps: int = 0) -> tuple[str, Tree | None] | None:
+        """Phenotype text and tree; None when the genotype runs out (as ``Grammar.map``).
+
+        The tree is None where this builder defers to the text path (see the module doc).
+        No whole-tree check runs: ``typecheck`` is local to leaves and tests, which were
+        checked when the plan and the test cache were made, and ``check_depth``'s nesting
+        limit is counted during the walk.
+        """
+        cursor = Cursor(genotype, max_wraps)
+        out: list[str] = []
+        built = self._derive(cursor, out)
+        if built is _RAN_OUT:
+            return None
+        if built is _DEFER:
+            mapped = self.grammar.map(genotype, max_wraps)
+            return None if mapped is None else (mapped.phenotype, None)
+        text = "".join(out)
+        return text, (built if isinstance(built, Leaf | Split) else None)
+
+    def _derive(self, cursor: Cursor, out: list[str]) -> Tree | object:
+        """The tree, its terminals appended to ``out``; or ``_RAN_OUT``, ``_DEFER``, ``_DEEP``.
+
+        ``todo`` holds what is left of the leftmost derivation: tree rules to expand (with
+        the number of splits above them), terminal text to emit, and splits to assemble from
+        the two subtrees last built.
+        """
+        plans = self.plans
+        todo: list[tuple[int, object, int]] = [(_TREE, self.start, 0)]
+        built: list[Tree] = []
+        leaves, deep = 0, False
+        while todo:
+            kind, item, level = todo.pop()
+            if kind == _EMIT:
+                out.append(item)  # type: ignore[arg-type]
+            elif kind == _JOIN:
+                other, then = built.pop(), built.pop()
+                built.append(Split(item, then, other))  # type: ignore[arg-type]
+            else:
+                choices = plans[item]  # type: ignore[index]
+                k = cursor.choose(len(choices))
+                if k is None:
+                    return _RAN_OUT
+                plan = choices[k]
+                if isinstance(plan, _Pass):
+                    todo.append((_TREE, plan.rule, level))
+                elif isinstance(plan, _Leaf):
+                    out.append(plan.text)
+                    built.append(Leaf(leaves, plan.output))
+                    leaves += 1
+                else:
+                    out.append(plan.lead)
+                    test = self._read_test(plan.test, cursor, out)
+                    if test is None or test is _RAN_OUT:
+                        return _DEFER if test is None else _RAN_OUT
+                    deep = deep or level + 1 > MAX_SPLIT_DEPTH
+                    todo += [(_JOIN, test, 0), (_TREE, plan.other, level + 1),
+                             (_EMIT, plan.else_text, 0), (_TREE, plan.then, level + 1),
+                             (_EMIT, plan.then_text, 0)]
+        return _DEEP if deep else built[0]
+
+    def _read_test(self, rule: int, cursor: Cursor, out: list[str]) -> Compare | object | None:
+        """Derive a split's test: its Compare (None: it does not read; or ``_RAN_OUT``).
+
+        A test rule whose alternatives only hold terminal-only rules (``<comp_op>(x[0],
+        <const_x>)``) is read as its tuple of choices, looked up before any text is made;
+        others derive as text through ``Compiled.expand``. Both read codons in the same
+        leftmost order.
+        """
+        shape = self._shapes[rule]
+        if shape is None:
+            start = len(out)
+            if not self.grammar.compiled.expand(rule, cursor, out):
+                return _RAN_OUT
+            return self._test("".join(out[start:]), self._tests)
+        sizes = self.grammar.compiled.sizes
+        k = cursor.choose(len(shape))
+        if k is None:
+            return _RAN_OUT
+        key = [rule, k]
+        for item in shape[k]:
+            if item.__class__ is int:
+                j = cursor.choose(sizes[item])  # type: ignore[index]
+                if j is None:
+                    return _RAN_OUT
+                key.append(j)
+        chosen = tuple(key)
+        hit = self._chosen.get(chosen)
+        if hit is None:
+            hit = self._spell(shape[k], chosen[2:])
+            if len(self._chosen) > _CACHE_LIMIT:
+                self._chosen.clear()
+            self._chosen[chosen] = hit
+        out.append(hit[0])
+        return hit[1]
+
+    def _spell(self, items: tuple[int | str, ...],
+               picks: tuple[int, ...]) -> tuple[str, Compare | None]:
+        """The text and test of one alternative of a flat test rule with these choices."""
+        tables, parts, at = self.grammar.compiled.tables, [], 0
+        for item in items:
+            if isinstance(item, int):
+                parts.append(tables[item][picks[at]][0])
+                at += 1
+            else:
+                parts.append(item)
+        text = "".join(parts)
+        return text, self._test(text, self._tests)
+
+    def _test(self, text: str, tests: dict[str, Compare | None]) -> Compare | None:
+        """The test a condition text reads as, in the context a split gives it (cached)."""
+        if text in tests:
+            return tests[text]
+        try:
+            tree = parse(f"if {text} then leaf else leaf", self.task)
+            test: Compare | None = tree.test if isinstance(tree, Split) else None
+        except DtccError:
+            test = None
+        if len(tests) > _CACHE_LIMIT:
+            tests.clear()
+        tests[text] = test
+        return test
+
+
+_TREE, _EMIT, _JOIN = 0, 1, 2
+_RAN_OUT: Final = object()
+_DEFER: Final = object()
+_DEEP: Final = object()
+
+
+def _shape(grammar: Grammar, rule: int) -> tuple[tuple[int | str, ...], ...] | None:
+    """A test rule's alternatives as terminal texts and rule ids, or None.
+
+    None unless each rule its alternatives name has terminal-only alternatives, so that
+    one codon picks that rule's whole text.
+    """
+    rules = list(grammar.rules.values())
+    index = {r.name: i for i, r in enumerate(rules)}
+    segments = rules[rule].choices.segments
+    if not all(isinstance(seg, Listed) for seg in segments):
+        return None
+    shape = []
+    for alternative in (a for seg in segments if isinstance(seg, Listed) for a in seg.alternatives):
+        for ref in alternative.nonterminals:
+            named = rules[index[ref.name]].choices.segments
+            if any(isinstance(seg, Listed) and any(a.nonterminals for a in seg.alternatives)
+                   for seg in named):
+                return None
+        shape.append(tuple(index[x.name] if isinstance(x, NonTerminal) else x.text
+                           for x in alternative.symbols))
+    return tuple(shape)
+
+
+def _plan(alternative: Alternative, index: dict[str, int], task: Signature) -> _Plan | None:
+    """How the builder derives one alternative of a tree rule, or None if it cannot."""
+    symbols = alternative.symbols
+    if len(symbols) == 1 and isinstance(symbols[0], NonTerminal):
+        return _Pass(index[symbols[0].name])
+    if not alternative.nonterminals:
+        text = "".join(s.text for s in symbols if isinstance(s, Terminal))
+        try:
+            tree = parse(text, task)
+        except DtccError:
+            return None
+        return _Leaf(text, tree.output) if isinstance(tree, Leaf) else None
+    if len(symbols) != 6:
+        return None
+    lead, test, then_text, then, else_text, other = symbols
+    shapes = ((lead, _IF), (then_text, _THEN), (else_text, _ELSE))
+    if not all(isinstance(s, Terminal) and p.fullmatch(s.text) for s, p in shapes):
+        return None
+    if not all(isinstance(s, NonTerminal) for s in (test, then, other)):
+        return None
+    assert isinstance(lead, Terminal) and isinstance(then_text, Terminal)
+    assert isinstance(else_text, Terminal) and isinstance(test, NonTerminal)
+    assert isinstance(then, NonTerminal) and isinstance(other, NonTerminal)
+    return _If(lead.text, index[test.name], then_text.text, index[then.name], else_text.text,
+               index[other.name])

@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from dtcc.episodic import Mapper
+from dtcc.episodic import Mapped, Mapper
 from dtcc.ge import GrammaticalEvolution
 from dtcc.grammar import Grammar, load
 from dtcc.marl.best import AgentBest, read_bests
@@ -80,7 +80,7 @@ class TeamGenerations:
         seed, index = self.config.run.seed, self.done()
         genos = [pop.pending() if pop.awaiting_fitness else pop.ask(_rng(seed, _GE, k, index))
                  for k, pop in enumerate(self.pops)]
-        mapped = [[self.mapper(g) for g in row] for row in genos]
+        mapped = [[_text(self.mapper(g)) for g in row] for row in genos]
         jobs = [TeamJob(self._team(mapped, i),
                         np.random.SeedSequence(seed, spawn_key=(_TEAM, index, i)),
                         self.config.team.episodes) for i in range(self.config.ge.n_p)]
@@ -143,6 +143,11 @@ class TeamGenerations:
     def summary(self, row: dict[str, Any]) -> str:
         """Best and mean fitness, and the teams' mean kills."""
         return f"best {row['best']:.2f}  mean {row['mean']:.2f}  kills {row['kills_mean']:.2f}"
+
+
+def _text(mapped: Mapped | None) -> str | None:
+    """The phenotype text a job carries (workers parse and cache it)."""
+    return None if mapped is None else mapped.phenotype
 
 
 def _row(fitness: list[list[float]], results: Sequence[TeamResult]) -> dict[str, Any]:

@@ -71,7 +71,7 @@ def run_episode(env: Any, task: MultiAgentTask, team: Sequence[Member], seed: in
     size = (task.max_cycles + 1, len(task.team))
     explore = rng.random(size).tolist()
     wander = rng.integers(task.n_actions, size=size).tolist()
-    foes = rng.integers(task.n_actions, size=(size[0], len(task.opponents))).tolist()
+    foes = rng.integers(task.n_foe_actions, size=(size[0], len(task.opponents))).tolist()
     obs, _ = env.reset(seed=seed)
     alive, enemies = set(range(len(task.team))), set(task.opponents)
     returns = [0.0] * len(task.team)

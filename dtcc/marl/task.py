@@ -61,11 +61,18 @@ class MultiAgentTask:
     obs_shape: tuple[int, ...] = ()
     env: Mapping[str, Any] = field(default_factory=dict)
     max_cycles: int = 500
+    opponent_actions: int = 0
+    """Actions of an opponent (0: the same as the team's)."""
 
     @property
     def n_actions(self) -> int:
         """Actions of every agent (one Discrete space)."""
         return len(self.actions)
+
+    @property
+    def n_foe_actions(self) -> int:
+        """Actions an opponent draws from."""
+        return self.opponent_actions or self.n_actions
 
     @property
     def n_raw(self) -> int:
@@ -120,13 +127,14 @@ def inspect_task(entry: str, team: str = "", max_cycles: int = 500) -> MultiAgen
     except (ImportError, AttributeError, ValueError, TypeError) as exc:
         raise ConfigError("task.env", f"cannot build {entry!r} ({exc})") from None
     agents = list(env.possible_agents)
-    first = agents[0]
-    space, acts = env.observation_space(first), env.action_space(first)
-    if not hasattr(space, "shape") or not hasattr(acts, "n"):
-        raise ConfigError("task.env", f"{entry}: needs Box observations and Discrete actions")
     prefixes = sorted({a.rpartition("_")[0] or a for a in agents})
     chosen = team or prefixes[-1]
     mine = tuple(a for a in agents if (a.rpartition("_")[0] or a) == chosen)
+    others = tuple(a for a in agents if a not in mine)
+    space, acts = env.observation_space(mine[0]), env.action_space(mine[0])
+    foe = env.action_space(others[0]) if others else acts
+    if not hasattr(space, "shape") or not hasattr(acts, "n") or not hasattr(foe, "n"):
+        raise ConfigError("task.env", f"{entry}: needs Box observations and Discrete actions")
     shape = tuple(int(s) for s in space.shape)
     n = int(np.prod(shape))
     low = np.broadcast_to(space.low, shape).ravel()
@@ -134,6 +142,6 @@ def inspect_task(entry: str, team: str = "", max_cycles: int = 500) -> MultiAgen
     inputs = tuple(InputSpec(f"o{i}", f"observation {i}", "", float(low[i]), float(high[i]))
                    for i in range(n))
     env.close()
-    return MultiAgentTask(entry, entry, mine, tuple(a for a in agents if a not in mine),
-                          inputs, tuple((f"a{k}", f"action {k}") for k in range(int(acts.n))),
-                          "identity", shape, {}, max_cycles)
+    return MultiAgentTask(entry, entry, mine, others, inputs,
+                          tuple((f"a{k}", f"action {k}") for k in range(int(acts.n))),
+                          "identity", shape, {}, max_cycles, int(foe.n))

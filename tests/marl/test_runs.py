@@ -44,3 +44,27 @@ def test_single_tree_baseline_clones_the_tree(tmp_path: Path) -> None:
     assert bests is not None and all(b is not None for b in bests)
     assert len({b.phenotype for b in bests if b}) == 1
     assert len({json.dumps(b.leaves.q) for b in bests if b}) == 12  # each learns its own
+
+
+def test_any_parallel_env_with_box_and_discrete_is_a_task() -> None:
+    import numpy as np
+
+    from dtcc.marl.evaluate import TeamEvaluator, TeamJob
+    from dtcc.marl.iql import IQLParams
+    from dtcc.marl.task import get_task
+
+    entry = "magent2.environments.adversarial_pursuit_v4:parallel_env"
+    task = get_task(entry, 4)
+    assert task.team[0] == "prey_0" and task.opponents[0] == "predator_0"
+    assert task.features == "identity" and len(task.inputs) == task.n_raw
+    assert task.n_actions != task.n_foe_actions  # each side draws from its own space
+    evaluator = TeamEvaluator(entry, 4, IQLParams())
+    result = evaluator(TeamJob(("if x[3] < 0.5 then leaf else leaf",) * len(task.team),
+                               np.random.SeedSequence(0), 1))
+    evaluator.close()
+    assert len(result.fitness) == len(task.team) and result.agent_steps > 0
+
+
+def test_the_run_directory_has_the_figure_and_team(team_file: Path) -> None:
+    assert (team_file.parent / "fitness.png").stat().st_size > 1000
+    assert (team_file.parent / "log.csv").exists()

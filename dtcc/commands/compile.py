@@ -27,10 +27,12 @@ def compile_policy(policy_path: Path, target: str, out_dir: Path, name: str) -> 
             directory that cannot be created or written.
     """
     from dtcc.emit import render
-    from dtcc.marl.cli import compile_team, is_team_file
+    from dtcc.marl.files import is_team_file
     from dtcc.policy import load
 
     if is_team_file(policy_path):
+        from dtcc.marl.cli import compile_team
+
         return compile_team(policy_path, target, out_dir, name)
     files = render(load(policy_path), target, name)
     ensure_writable_dir(out_dir)

@@ -68,7 +68,7 @@ def _simplify(
     """
     check_int("--episodes", episodes, 1)
     check_int("--seed", seed, 0)
-    from dtcc.marl.cli import is_team_file
+    from dtcc.marl.files import is_team_file
 
     if is_team_file(policy_path):  # a team: every agent's tree, visits from team episodes
         if data is not None or rounded:

@@ -84,7 +84,7 @@ def _test(
 
     A team file (``*.team.json``) gets Table 6.5's figures over the test episodes.
     """
-    from dtcc.marl.cli import is_team_file
+    from dtcc.marl.files import is_team_file
 
     if is_team_file(policy_path):
         from dtcc.marl.cli import test_command

@@ -17,26 +17,16 @@ from rich.table import Table
 from dtcc.artifacts import ensure_writable_dir, write_text
 from dtcc.errors import ConfigError
 from dtcc.marl.config import is_team_config, load_team_config
+from dtcc.marl.files import is_team_file
 from dtcc.marl.finish import finish_team
 from dtcc.marl.loop import evolve_team
-from dtcc.marl.team import FORMAT, Team, load_team
+from dtcc.marl.team import Team, load_team
 from dtcc.marl.testing import KEYS, test_random, test_team
 from dtcc.run import RunDir
 from dtcc.run.progress import ConsoleReporter
 
 __all__ = ["compile_team", "evolve_command", "is_team_config", "is_team_file",
            "simplify_command", "test_command"]
-
-
-def is_team_file(path: str | Path) -> bool:
-    """Whether a file is (or claims to be) a team file: ``*.team.json`` or its format tag."""
-    if str(path).endswith(".team.json"):
-        return True
-    try:
-        with open(path, encoding="utf-8", errors="replace") as handle:
-            return f'"{FORMAT}"' in handle.read(4096)
-    except OSError:
-        return False
 
 
 def evolve_command(config: str | Path, out: str | None, *, resume: bool, force: bool,

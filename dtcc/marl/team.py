@@ -26,6 +26,7 @@ from dtcc.ir.nodes import Learned, Tree
 from dtcc.ir.program import Features, Outputs, Program
 from dtcc.ir.typecheck import typecheck
 from dtcc.ir.walk import leaves
+from dtcc.marl.files import TEAM_FORMAT
 from dtcc.marl.task import MultiAgentTask, get_task
 from dtcc.policy import LeafStats, Policy
 from dtcc.policy_schema import (
@@ -42,7 +43,7 @@ from dtcc.policy_schema import (
 
 __all__ = ["FORMAT", "Agent", "Team", "load_team", "loads_team", "resolved_trees"]
 
-FORMAT: Final = "dtcc.team/1"
+FORMAT: Final = TEAM_FORMAT
 
 _LEAF = Object({"action": Integer(null=True), "q": ListOf(Number()),
                 "visits": ListOf(Integer()), "coverage": Number(0.0, 1.0, null=True)})

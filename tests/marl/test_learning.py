@@ -43,3 +43,19 @@ def test_seventh_decile_midpoint() -> None:
 def test_bad_iql_values_name_their_key() -> None:
     with pytest.raises(ConfigError, match="iql.discount"):
         IQLParams(discount=1.5)
+
+
+def test_the_team_examples_load_with_table_6_3() -> None:
+    from pathlib import Path
+
+    from dtcc.marl.config import load_team_config
+
+    examples = Path(__file__).resolve().parents[2] / "examples"
+    full = load_team_config(examples / "battlefield.toml")
+    assert (full.ge.n_p, full.run.generations, full.team.episodes) == (60, 40, 400)
+    assert (full.ge.p_x, full.ge.p_m, full.ge.p_c, full.ge.tournament) == (0.4, 0.8, 0.05, 3)
+    assert full.ge.genotype_length == 500 and full.team.mode == "coevolution"
+    single = load_team_config(examples / "battlefield_single.toml")
+    assert single.team.mode == "single" and single.ge.n_p == 60
+    quick = load_team_config(examples / "quick" / "battlefield.toml")
+    assert quick.run.workers == 1 and quick.test.episodes == 100

@@ -9,9 +9,9 @@ from dtcc.config import RunConfig, dump_toml, from_dict, load
 from dtcc.errors import ConfigError
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
-# Tabular experiments have their own loader (dtcc.tabular.config, tested in tests/tabular).
-RL_EXAMPLES = sorted(p for p in EXAMPLES.rglob("*.toml")
-                     if tomllib.loads(p.read_text()).get("task", {}).get("kind") != "tabular")
+# Tabular and team experiments have their own loaders (tested in tests/tabular, tests/marl).
+RL_EXAMPLES = sorted(p for p in EXAMPLES.rglob("*.toml") if tomllib.loads(p.read_text())
+                     .get("task", {}).get("kind") not in ("tabular", "team"))
 
 
 @pytest.mark.parametrize("path", RL_EXAMPLES, ids=lambda p: p.name)

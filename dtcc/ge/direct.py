@@ -37,7 +37,7 @@ from dtcc.grammar import Grammar
 from dtcc.grammar.mapping import Cursor
 from dtcc.grammar.model import Alternative, Listed, NonTerminal, Terminal
 from dtcc.ir.limits import MAX_SPLIT_DEPTH
-from dtcc.ir.nodes import Compare, Leaf, Output, Split, Tree
+from dtcc.ir.nodes import Compare, Leaf, Output, Split, Tree, checked_leaf, checked_split
 from dtcc.ir.parse import parse
 from dtcc.ir.program import Signature
 
@@ -153,7 +153,7 @@ class DirectMapper:
                 out.append(item)  # type: ignore[arg-type]
             elif kind == _JOIN:
                 other, then = built.pop(), built.pop()
-                built.append(Split(item, then, other))  # type: ignore[arg-type]
+                built.append(checked_split(item, then, other))  # type: ignore[arg-type]
             else:
                 choices = plans[item]  # type: ignore[index]
                 k = cursor.choose(len(choices))
@@ -164,7 +164,7 @@ class DirectMapper:
                     todo.append((_TREE, plan.rule, level))
                 elif isinstance(plan, _Leaf):
                     out.append(plan.text)
-                    built.append(Leaf(leaves, plan.output))
+                    built.append(checked_leaf(leaves, plan.output))
                     leaves += 1
                 else:
                     out.append(plan.lead)

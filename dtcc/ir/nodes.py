@@ -32,6 +32,8 @@ __all__ = [
     "Tree",
     "Value",
     "Var",
+    "checked_leaf",
+    "checked_split",
 ]
 
 ArithOp: TypeAlias = Literal["+", "-", "*", "/"]
@@ -227,3 +229,29 @@ class Split:
 
 
 Tree: TypeAlias = Leaf | Split
+
+
+_NEW: Final = object.__new__
+_SET: Final = object.__setattr__
+
+
+def checked_split(test: Compare, then: Tree, other: Tree) -> Split:
+    """``Split(test, then, other)`` for parts the caller already holds as checked nodes.
+
+    Equal (and hashing equal) to the dataclass call, without ``__post_init__``'s checks,
+    which cost as much as the rest of building a tree when ``dtcc.ge.direct`` assembles
+    ~50 splits per individual, thousands of individuals a generation.
+    """
+    node = _NEW(Split)
+    _SET(node, "test", test)
+    _SET(node, "then", then)
+    _SET(node, "other", other)
+    return node  # type: ignore[no-any-return]
+
+
+def checked_leaf(leaf_id: int, output: Output) -> Leaf:
+    """``Leaf(leaf_id, output)`` for a non-negative int id and a checked output node."""
+    node = _NEW(Leaf)
+    _SET(node, "id", leaf_id)
+    _SET(node, "output", output)
+    return node  # type: ignore[no-any-return]

@@ -126,8 +126,9 @@ def fixed_actions(tree: Tree, n_actions: int, learned: int, slots: bool = False)
     Raises:
         DtccError: A fixed leaf names an action (or slot) the task does not have.
     """
-    rows = [learned] * (max(leaf.id for leaf in leaves(tree)) + 1)
-    for leaf in leaves(tree):
+    found = leaves(tree)
+    rows = [learned] * (max(leaf.id for leaf in found) + 1)
+    for leaf in found:
         match leaf.output:
             case Learned():
                 pass

@@ -68,8 +68,11 @@ def test_same_text_and_tree_as_the_text_path(name: str, env: str) -> None:
     for genotype in _genotypes(grammar, rng):
         for wraps in (0, 2):
             got = direct(genotype, wraps)
-            assert got == _reference(grammar, task.signature, genotype, wraps)
-            built += got is not None and got[1] is not None
+            reference = _reference(grammar, task.signature, genotype, wraps)
+            assert got == reference
+            if got is not None and got[1] is not None:
+                assert reference is not None and hash(got[1]) == hash(reference[1])
+                built += 1
     assert built >= 60
 
 

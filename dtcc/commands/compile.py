@@ -27,8 +27,13 @@ def compile_policy(policy_path: Path, target: str, out_dir: Path, name: str) -> 
             directory that cannot be created or written.
     """
     from dtcc.emit import render
+    from dtcc.marl.files import is_team_file
     from dtcc.policy import load
 
+    if is_team_file(policy_path):
+        from dtcc.marl.cli import compile_team
+
+        return compile_team(policy_path, target, out_dir, name)
     policy = load(policy_path)
     if policy.stage is not None:  # a vision pipeline: its stage is emitted with the tree
         from dtcc.vision.cli import render_pipeline

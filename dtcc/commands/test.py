@@ -75,12 +75,34 @@ def _test(
     data: Path | None = typer.Option(
         None, "--data", help="CSV table (tabular policies); every row is scored, training "
                              "rows included (the policy does not record its held-out fold)."),
-    baseline: str | None = typer.Option(None, "--baseline", help="'random': uniformly random "
-                                        "actions on the same episodes (vision pipelines)."),
-    max_steps: int | None = typer.Option(None, "--max-steps", help="Cap each episode at N "
-                                         "steps (vision pipelines; default: full episodes)."),
+    baseline: str | None = typer.Option(None, "--baseline", help="Teams and vision "
+                                        "pipelines: 'random' tests random actions on the same "
+                                        "seeds instead."),
+    max_cycles: int | None = typer.Option(None, "--max-cycles", help="Teams: steps per test "
+                                          "episode (default: the team file's, 500)."),
+    max_steps: int | None = typer.Option(None, "--max-steps", help="Vision pipelines: cap "
+                                         "each episode at N steps (default: full episodes)."),
 ) -> None:
-    """Test a policy greedily (learning off), or score a tabular one on a CSV table."""
+    """Test a policy greedily (learning off), or score a tabular one on a CSV table.
+
+    A team file (``*.team.json``) gets Table 6.5's figures over the test episodes.
+    """
+    from dtcc.marl.files import is_team_file
+
+    if is_team_file(policy_path):
+        from dtcc.marl.cli import test_command
+
+        check_int("--episodes", episodes, 1)
+        check_int("--seed", seed, 0)
+        if max_cycles is not None:
+            check_int("--max-cycles", max_cycles, 1)
+        test_command(policy_path, episodes, seed, baseline, as_json, max_cycles)
+        return
+    if data is None and _vision(policy_path, episodes, seed, baseline, max_steps, as_json):
+        return
+    if baseline is not None or max_cycles is not None or max_steps is not None:
+        raise ConfigError("--baseline", "--baseline applies to team files and vision "
+                          "pipelines, --max-cycles to team files, --max-steps to pipelines")
     if data is not None:
         _print(score_table(policy_path, data), f"{policy_path.name} on {data.name}", as_json)
         return
@@ -91,15 +113,6 @@ def _test(
     except ValueError as exc:
         raise ConfigError("--noise", str(exc)) from None
     policy = load(policy_path)
-    if policy.stage is not None:
-        from dtcc.vision.cli import test_command
-
-        if max_steps is not None:
-            check_int("--max-steps", max_steps, 1)
-        test_command(policy, str(policy_path), episodes, seed, baseline, max_steps, as_json)
-        return
-    if baseline is not None or max_steps is not None:
-        raise ConfigError("--baseline", "--baseline and --max-steps apply to vision pipelines")
     if policy.program.task_kind == "tabular":
         raise ConfigError("dtcc test", f"{policy_path} is a tabular policy: give --data FILE")
     task = policy_task(policy)
@@ -121,6 +134,22 @@ def _test(
         "episodes": len(result.returns), "solved_share": result.solved_share,
         "solved": result.solved, "threshold": threshold, "noise": sigma, "seed": seed}
     _print(summary, f"{task.id}: {policy_path.name}", as_json)
+
+
+def _vision(path: Path, episodes: int, seed: int, baseline: str | None,
+            max_steps: int | None, as_json: bool) -> bool:
+    """Test a vision pipeline (a policy with a ``stage``); False for any other policy."""
+    policy = load(path)
+    if policy.stage is None:
+        return False
+    from dtcc.vision.cli import test_command
+
+    check_int("--episodes", episodes, 1)
+    check_int("--seed", seed, 0)
+    if max_steps is not None:
+        check_int("--max-steps", max_steps, 1)
+    test_command(policy, str(path), episodes, seed, baseline, max_steps, as_json)
+    return True
 
 
 def _curve(path: Path, policy: Policy, task: TaskSpec, sigmas: list[float], episodes: int,

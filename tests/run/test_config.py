@@ -9,10 +9,10 @@ from dtcc.config import RunConfig, dump_toml, from_dict, load
 from dtcc.errors import ConfigError
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
-# Tabular experiments have their own loader (dtcc.tabular.config, tested in tests/tabular).
-RL_EXAMPLES = sorted(p for p in EXAMPLES.rglob("*.toml")
-                     if tomllib.loads(p.read_text()).get("task", {}).get("kind")
-                     not in ("tabular", "vision"))
+# Tabular, team and vision experiments have their own loaders (tests/tabular, tests/marl,
+# tests/vision).
+RL_EXAMPLES = sorted(p for p in EXAMPLES.rglob("*.toml") if tomllib.loads(p.read_text())
+                     .get("task", {}).get("kind") not in ("tabular", "team", "vision"))
 
 
 @pytest.mark.parametrize("path", RL_EXAMPLES, ids=lambda p: p.name)

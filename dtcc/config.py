@@ -39,6 +39,7 @@ __all__ = [
     "from_dict",
     "load",
     "read_toml",
+    "task_kind",
 ]
 
 
@@ -322,3 +323,18 @@ def dump_toml(config: RunConfig) -> str:
                 lines.append(f"{f.name} = {_toml_value(value)}")
         lines.append("")
     return "\n".join(lines)
+
+
+def task_kind(path: str | Path) -> str | None:
+    """A TOML file's ``[task] kind`` (``"tabular"``, ``"team"``, ``"vision"``...), or None.
+
+    None also for a file that cannot be read or parsed: the commands use this only to pick
+    a loader, and the loader then reports what is wrong with the file.
+    """
+    try:
+        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+        return None
+    task = data.get("task")
+    kind = task.get("kind") if isinstance(task, dict) else None
+    return kind if isinstance(kind, str) else None

@@ -10,13 +10,12 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
-import tomllib
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Final, Literal
 
-from dtcc.config import GrammarConfig, RunSettings, _build, _toml_value, read_toml
+from dtcc.config import GrammarConfig, RunSettings, _build, _toml_value, read_toml, task_kind
 from dtcc.errors import ConfigError
 from dtcc.ge import GEParams
 from dtcc.marl.iql import IQLParams
@@ -114,12 +113,7 @@ def load_team_config(path: str | Path) -> TeamConfig:
 
 def is_team_config(path: str | Path) -> bool:
     """Whether a TOML file says ``[task] kind = "team"`` (False if unreadable)."""
-    try:
-        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
-        return False
-    task = data.get("task")
-    return isinstance(task, dict) and task.get("kind") == "team"
+    return task_kind(path) == "team"
 
 
 def dump_toml(config: TeamConfig) -> str:

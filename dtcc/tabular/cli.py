@@ -7,13 +7,13 @@ runs with progress on stderr and prints the outcome as a table (``dtcc test --da
 
 from __future__ import annotations
 
-import tomllib
 from pathlib import Path
 from typing import Any
 
 from rich.console import Console
 from rich.table import Table
 
+from dtcc.config import task_kind
 from dtcc.run.progress import ConsoleReporter
 from dtcc.tabular.finish import TabularOutcome
 from dtcc.tabular.run import evolve_tabular, resolve_config
@@ -23,12 +23,7 @@ __all__ = ["evolve_command", "is_tabular_config"]
 
 def is_tabular_config(path: str | Path) -> bool:
     """Whether a TOML file says ``[task] kind = "tabular"`` (False if unreadable)."""
-    try:
-        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
-        return False
-    task = data.get("task")
-    return isinstance(task, dict) and task.get("kind") == "tabular"
+    return task_kind(path) == "tabular"
 
 
 def evolve_command(config: str | Path, out: str | Path | None = None, *, resume: bool = False,

@@ -10,12 +10,11 @@ resolved configuration (every default written out) goes into the run directory. 
 from __future__ import annotations
 
 import dataclasses
-import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Literal
 
-from dtcc.config import _build, _toml_value, read_toml
+from dtcc.config import _build, _toml_value, read_toml, task_kind
 from dtcc.errors import ConfigError
 from dtcc.validate import check_choice, check_int, check_number
 from dtcc.vision.atari import atari_task
@@ -176,12 +175,7 @@ _SECTIONS = tuple(_CLASSES)
 
 def is_vision_config(path: str | Path) -> bool:
     """Whether a TOML file says ``[task] kind = "vision"`` (False if unreadable)."""
-    try:
-        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
-        return False
-    task = data.get("task")
-    return isinstance(task, dict) and task.get("kind") == "vision"
+    return task_kind(path) == "vision"
 
 
 def from_dict(data: dict[str, Any], source: str = "config") -> VisionConfig:

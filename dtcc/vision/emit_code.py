@@ -17,7 +17,8 @@ from __future__ import annotations
 from dtcc.emit.common import C_SYNTAX, PYTHON_SYNTAX, nest
 from dtcc.emit.exprs import Used, c_compare, python_compare
 from dtcc.emit.names import C_RESERVED, PYTHON_RESERVED, check_identifier, one_line
-from dtcc.ir.nodes import Action, Leaf
+from dtcc.ir.nodes import Action, Leaf, Tree
+from dtcc.ir.program import Program
 from dtcc.ir.text import to_text
 from dtcc.ir.walk import tree_vars
 from dtcc.policy import Policy
@@ -108,14 +109,24 @@ def features(frame):
 '''
 
 
+def _checked(policy: Policy, name: str, reserved: frozenset[str],
+             language: str) -> tuple[VisionStage, Tree, Program, list[str]]:
+    """The pipeline's stage, tree, program and input names, every name a valid identifier.
+
+    Raises:
+        DtccError: The module name or an input name is not an identifier of ``language``.
+    """
+    check_identifier(name, "--name", reserved, language)
+    stage, tree = pipeline_parts(policy)
+    inputs = [spec.name for spec in policy.program.inputs]
+    for i, spec_name in enumerate(inputs):
+        check_identifier(spec_name, f"task.inputs[{i}].name", reserved, language)
+    return stage, tree, policy.program, inputs
+
+
 def emit_python(policy: Policy, name: str) -> dict[str, str]:
     """``{name}.py``: ``act(frame)`` on a flat sequence of 100 800 ints or bytes."""
-    check_identifier(name, "--name", PYTHON_RESERVED, "Python")
-    stage, tree = pipeline_parts(policy)
-    program = policy.program
-    inputs = [s.name for s in program.inputs]
-    for i, spec in enumerate(inputs):
-        check_identifier(spec, f"task.inputs[{i}].name", PYTHON_RESERVED, "Python")
+    stage, tree, program, inputs = _checked(policy, name, PYTHON_RESERVED, "Python")
     rows, cols = _rows_cols(stage)
     kernels = ",\n    ".join(f"({_ints([int(v) for v in k.reshape(-1)], 15, '     ')})"
                              for k in stage.kernels)
@@ -200,12 +211,7 @@ void {name}_features(const unsigned char frame[210 * 160 * 3], int out[{n_inputs
 
 def emit_c(policy: Policy, name: str) -> dict[str, str]:
     """``{name}.h`` and ``{name}.c``: ``int {name}_act(const unsigned char frame[...])``."""
-    check_identifier(name, "--name", C_RESERVED, "C")
-    stage, tree = pipeline_parts(policy)
-    program = policy.program
-    inputs = [s.name for s in program.inputs]
-    for i, spec in enumerate(inputs):
-        check_identifier(spec, f"task.inputs[{i}].name", C_RESERVED, "C")
+    stage, tree, program, inputs = _checked(policy, name, C_RESERVED, "C")
     rows, cols = _rows_cols(stage)
     kernels = ",\n    ".join("{" + _ints([int(v) for v in k.reshape(-1)], 12, "     ") + "}"
                              for k in stage.kernels)

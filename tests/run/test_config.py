@@ -217,8 +217,9 @@ def test_the_cli_refuses_bad_configs_with_one_line(tmp_path: Path, body: bytes,
 def test_task_kind_picks_the_loader_and_never_raises(tmp_path: Path) -> None:
     from dtcc.config import task_kind
 
-    cases = {"team.toml": '[task]\nkind = "team"\n', "plain.toml": '[task]\nenv = "CartPole-v1"\n',
-             "odd.toml": "[task]\nkind = 3\n", "broken.toml": "[task\n", "flat.toml": 'task = "x"\n'}
+    cases = {"team.toml": '[task]\nkind = "team"\n',
+             "plain.toml": '[task]\nenv = "CartPole-v1"\n', "odd.toml": "[task]\nkind = 3\n",
+             "broken.toml": "[task\n", "flat.toml": 'task = "x"\n'}
     for name, text in cases.items():
         (tmp_path / name).write_text(text)
     assert task_kind(tmp_path / "team.toml") == "team"

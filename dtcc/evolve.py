@@ -6,9 +6,9 @@ The discrete run kind is the run framework's four seams and nothing else: GE as 
 
 Data flows one way: genotype → grammar mapping → phenotype text and (``dtcc.ge.direct``,
 for grammars of the thesis' shape) its typed IR tree, built in the same walk; otherwise the
-worker parses the text → Q-learning episodes → fitness → GE. Randomness, under the run's ``SeedSequence(seed)``:
-``(0, g)`` GE in generation ``g``, ``(1, g, i)`` individual ``i``'s training, ``(2,)`` the
-final test.
+worker parses the text → Q-learning episodes → fitness → GE. Randomness, under the run's
+``SeedSequence(seed)``: ``(0, g)`` GE in generation ``g``, ``(1, g, i)`` individual ``i``'s
+training, ``(2,)`` the final test.
 """
 
 from __future__ import annotations

@@ -81,7 +81,9 @@ def mutated(draw: st.DrawFn) -> str:
         elif action == "duplicate":  # an object: copy the value under another key
             parent[draw(st.sampled_from(sorted(parent, key=repr)))] = copy.deepcopy(parent[key])
         else:
-            parent[key] = draw(REPLACEMENTS)
+            # A copy: sampled_from hands out the same [] and {} objects every time, and a
+            # later mutation inside one would change what the next examples draw.
+            parent[key] = copy.deepcopy(draw(REPLACEMENTS))
     text = json.dumps(doc)
     for mark, raw in _RAW.items():
         text = text.replace(f'"{mark}"', raw)

@@ -95,25 +95,26 @@ class DirectMapper:
     def of(grammar: Grammar, task: Signature) -> DirectMapper | None:
         """The builder for ``grammar``, or None when its tree rules have another shape."""
         index = {name: i for i, name in enumerate(grammar.rules)}
+        rules = list(grammar.rules.values())
         plans: dict[int, tuple[_Plan, ...]] = {}
-        todo = [grammar.start]
+        todo = [index[grammar.start]]
         while todo:
-            name = todo.pop()
-            if index[name] in plans:
+            rule = todo.pop()
+            if rule in plans:
                 continue
-            segments = grammar.rules[name].choices.segments
+            segments = rules[rule].choices.segments
             if not all(isinstance(s, Listed) for s in segments):
                 return None  # a numeric grid in tree position
             alternatives = [a for s in segments if isinstance(s, Listed) for a in s.alternatives]
             rule_plans = [_plan(a, index, task) for a in alternatives]
             if any(p is None for p in rule_plans):
                 return None
-            plans[index[name]] = tuple(p for p in rule_plans if p is not None)
-            for p in plans[index[name]]:
+            plans[rule] = tuple(p for p in rule_plans if p is not None)
+            for p in plans[rule]:
                 if isinstance(p, _Pass):
-                    todo.append(list(grammar.rules)[p.rule])
+                    todo.append(p.rule)
                 elif isinstance(p, _If):
-                    todo += [list(grammar.rules)[p.then], list(grammar.rules)[p.other]]
+                    todo += [p.then, p.other]
         return DirectMapper(grammar, task, plans)
 
     def __call__(self, genotype: Sequence[int] | np.ndarray,
@@ -190,7 +191,7 @@ class DirectMapper:
             start = len(out)
             if not self.grammar.compiled.expand(rule, cursor, out):
                 return _RAN_OUT
-            return self._test("".join(out[start:]), self._tests)
+            return self._test("".join(out[start:]))
         sizes = self.grammar.compiled.sizes
         k = cursor.choose(len(shape))
         if k is None:
@@ -223,10 +224,11 @@ class DirectMapper:
             else:
                 parts.append(item)
         text = "".join(parts)
-        return text, self._test(text, self._tests)
+        return text, self._test(text)
 
-    def _test(self, text: str, tests: dict[str, Compare | None]) -> Compare | None:
+    def _test(self, text: str) -> Compare | None:
         """The test a condition text reads as, in the context a split gives it (cached)."""
+        tests = self._tests
         if text in tests:
             return tests[text]
         try:

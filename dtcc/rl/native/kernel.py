@@ -243,21 +243,40 @@ def train_episodes(env: int, max_steps: int, n_episodes: int, train_entropy: Any
     visit offset, bootstrap terminal, random ties, Δ_e or 0]`` and ``floats`` is ``[ε0, ε
     decay, q_low, q_high, α, γ]``. ``first_obs`` holds reset observations where numba
     cannot compute them (Acrobot), else it has no rows (its width is the observation's).
+    This function allocates every scratch array; the episodes run in ``_train_loop``.
     """
-    root, stack = shape[0], np.empty(shape[1])
-    per_step, auto, offset = ints[0] != 0, ints[1] != 0, ints[2]
-    cut, random_ties, delta = ints[3] == 0, ints[4] != 0, ints[5]
-    eps0, decay, alpha, gamma = floats[0], floats[1], floats[4], floats[5]
     work, rng = np.zeros(14, dtype=np.uint64), np.zeros(4, dtype=np.uint64)
     seeds = np.empty(n_episodes, dtype=np.uint64)
     stream_seeds(train_entropy, train_entropy.size, np.uint64(0), work, seeds)
     seed_pcg64(q_entropy, q_entropy.size, work, rng)
     _initial_q(q, floats[2], floats[3], rng)
-    qrng, partials = rng.copy(), np.empty(max(delta, 1))
     n_obs = first_obs.shape[1]
-    state, obs, x = np.empty(4), np.empty(n_obs), np.empty(n_obs)
+    scratch = (np.empty(shape[1]), np.empty(max(ints[5], 1)), np.empty(4), np.empty(n_obs),
+               np.empty(n_obs))
+    return _train_loop(env, max_steps, seeds, first_obs, nodes, values, code, consts,
+                       shape[0], low, span, q, visits, forced, ints, floats, pushes, costs,
+                       returns, work, rng, rng.copy(), scratch)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def _train_loop(env: int, max_steps: int, seeds: Any, first_obs: Any, nodes: Any,
+                values: Any, code: Any, consts: Any, root: int, low: Any, span: Any, q: Any,
+                visits: Any, forced: Any, ints: Any, floats: Any, pushes: Any, costs: Any,
+                returns: Any, work: Any, rng: Any, qrng: Any,
+                scratch: Any) -> tuple[int, int, bool]:
+    """``train_episodes``' episode loop, compiled without reference counting.
+
+    With NRT on, numba increments and decrements the count of every array each inlined
+    helper receives, twice or more per step: about 30 atomic operations a step, most of
+    the gap to C (see ``benchmarks/evaluation.py``). Here no array is created, so none
+    needs counting: the caller owns them all for the call's duration.
+    """
+    stack, partials, state, obs, x = scratch
+    per_step, auto, offset = ints[0] != 0, ints[1] != 0, ints[2]
+    cut, random_ties, delta = ints[3] == 0, ints[4] != 0, ints[5]
+    eps0, decay, alpha, gamma = floats[0], floats[1], floats[4], floats[5]
     epsilon, steps = eps0, 0
-    for k in range(n_episodes):
+    for k in range(seeds.size):
         _start(env, seeds[k], k, first_obs, work, rng, state, obs)
         if not per_step:
             epsilon = eps0 * math.pow(decay, float(k))
@@ -290,7 +309,7 @@ def train_episodes(env: int, max_steps: int, n_episodes: int, train_entropy: Any
         steps += t
         if _stalled(returns, k + 1, delta, partials):
             return k + 1, steps, True
-    return n_episodes, steps, False
+    return seeds.size, steps, False
 
 
 @njit(cache=True, error_model="numpy")
@@ -299,16 +318,28 @@ def greedy_episodes(env: int, max_steps: int, test_entropy: Any, first_obs: Any,
                     actions: Any, pushes: Any, costs: Any, counts: Any, returns: Any) -> int:
     """Test episodes (one per ``returns`` slot) with fixed leaf actions; the steps taken.
 
-    Seeds come from the test branch's entropy, with the test stream's top bit set.
+    Seeds come from the test branch's entropy, with the test stream's top bit set. As in
+    ``train_episodes``, this function allocates and ``_greedy_loop`` runs the episodes.
     """
-    root, stack = shape[0], np.empty(shape[1])
     work, rng = np.zeros(14, dtype=np.uint64), np.zeros(4, dtype=np.uint64)
     seeds = np.empty(returns.size, dtype=np.uint64)
     stream_seeds(test_entropy, test_entropy.size, np.uint64(1) << np.uint64(63), work, seeds)
     n_obs = first_obs.shape[1]
-    state, obs, x = np.empty(4), np.empty(n_obs), np.empty(n_obs)
+    scratch = (np.empty(shape[1]), np.empty(4), np.empty(n_obs), np.empty(n_obs))
+    return _greedy_loop(env, max_steps, seeds, first_obs, nodes, values, code, consts,
+                        shape[0], low, span, actions, pushes, costs, counts, returns, work,
+                        rng, scratch)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def _greedy_loop(env: int, max_steps: int, seeds: Any, first_obs: Any, nodes: Any,
+                 values: Any, code: Any, consts: Any, root: int, low: Any, span: Any,
+                 actions: Any, pushes: Any, costs: Any, counts: Any, returns: Any, work: Any,
+                 rng: Any, scratch: Any) -> int:
+    """``greedy_episodes``' episode loop, without reference counting (see ``_train_loop``)."""
+    stack, state, obs, x = scratch
     steps = 0
-    for k in range(returns.size):
+    for k in range(seeds.size):
         _start(env, seeds[k], k, first_obs, work, rng, state, obs)
         total, t = 0.0, 0
         while True:

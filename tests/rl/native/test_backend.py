@@ -108,3 +108,17 @@ def test_native_refuses_what_it_cannot_run() -> None:
     tree = parse(CONTINUOUS)
     with pytest.raises(DtccError, match="action table"):
         native.train(tree, 0)
+
+
+def test_episode_loops_are_compiled_without_reference_counting() -> None:
+    """The step loops must not count references: with NRT on they ran 3-5x slower.
+
+    ``benchmarks/evaluation.py`` measures the speed; this pins the one flag behind it,
+    and that the allocating entry points (which need NRT) keep it.
+    """
+    from dtcc.rl.native import kernel
+
+    for loop in (kernel._train_loop, kernel._greedy_loop):
+        assert loop.targetoptions.get("_nrt") is False, loop
+    for entry in (kernel.train_episodes, kernel.greedy_episodes):
+        assert entry.targetoptions.get("_nrt", True) is True, entry

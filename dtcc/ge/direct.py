@@ -90,6 +90,11 @@ class DirectMapper:
         self._shapes = {plan.test: _shape(grammar, plan.test) for rule in plans.values()
                         for plan in rule if isinstance(plan, _If)}
         self._chosen: dict[tuple[int, ...], tuple[str, Compare | None]] = {}
+        self._kinds = {rule: tuple((_step(plan), plan) for plan in alternatives)
+                       for rule, alternatives in plans.items()}
+        sizes = grammar.compiled.sizes
+        self._reads = {rule: None if shape is None else _reads(shape, sizes)
+                       for rule, shape in self._shapes.items()}
 
     @staticmethod
     def of(grammar: Grammar, task: Signature) -> DirectMapper | None:
@@ -142,9 +147,12 @@ class DirectMapper:
 
         ``todo`` holds what is left of the leftmost derivation: tree rules to expand (with
         the number of splits above them), terminal text to emit, and splits to assemble from
-        the two subtrees last built.
+        the two subtrees last built. The tree rules' codons are read here with
+        ``Cursor.choose``'s rule spelled out on local variables (it runs for every node of
+        every individual); the cursor is brought up to date before a test reads from it.
         """
-        plans = self.plans
+        plans, codons = self._kinds, cursor.codons
+        size, at, wraps, used = len(codons), cursor.at, cursor.wraps, cursor.used
         todo: list[tuple[int, object, int]] = [(_TREE, self.start, 0)]
         built: list[Tree] = []
         leaves, deep = 0, False
@@ -152,30 +160,43 @@ class DirectMapper:
             kind, item, level = todo.pop()
             if kind == _EMIT:
                 out.append(item)  # type: ignore[arg-type]
-            elif kind == _JOIN:
+                continue
+            if kind == _JOIN:
                 other, then = built.pop(), built.pop()
                 built.append(checked_split(item, then, other))  # type: ignore[arg-type]
-            else:
-                choices = plans[item]  # type: ignore[index]
-                k = cursor.choose(len(choices))
-                if k is None:
+                continue
+            choices = plans[item]  # type: ignore[index]
+            if at == size:  # Cursor.choose: restart, or run out
+                if wraps >= cursor.max_wraps or not size:
                     return _RAN_OUT
-                plan = choices[k]
-                if isinstance(plan, _Pass):
-                    todo.append((_TREE, plan.rule, level))
-                elif isinstance(plan, _Leaf):
-                    out.append(plan.text)
-                    built.append(checked_leaf(leaves, plan.output))
-                    leaves += 1
+                wraps, at = wraps + 1, 0
+            step, plan = choices[codons[at] % len(choices)]
+            at, used = at + 1, used + 1
+            if step == _PASS:
+                todo.append((_TREE, plan.rule, level))  # type: ignore[union-attr]
+            elif step == _LEAF:
+                out.append(plan.text)  # type: ignore[union-attr]
+                built.append(checked_leaf(leaves, plan.output))  # type: ignore[union-attr]
+                leaves += 1
+            else:
+                out.append(plan.lead)  # type: ignore[union-attr]
+                quick = self._quick_test(plan.test, codons, at)  # type: ignore[union-attr]
+                if quick is not None:
+                    (text, test), start = quick
+                    out.append(text)
+                    used += quick[1] - at
+                    at = start
                 else:
-                    out.append(plan.lead)
-                    test = self._read_test(plan.test, cursor, out)
-                    if test is None or test is _RAN_OUT:
-                        return _DEFER if test is None else _RAN_OUT
-                    deep = deep or level + 1 > MAX_SPLIT_DEPTH
-                    todo += [(_JOIN, test, 0), (_TREE, plan.other, level + 1),
-                             (_EMIT, plan.else_text, 0), (_TREE, plan.then, level + 1),
-                             (_EMIT, plan.then_text, 0)]
+                    cursor.at, cursor.wraps, cursor.used = at, wraps, used
+                    test = self._read_test(plan.test, cursor, out)  # type: ignore[union-attr]
+                    at, wraps, used = cursor.at, cursor.wraps, cursor.used
+                if test is None or test is _RAN_OUT:
+                    return _DEFER if test is None else _RAN_OUT
+                deep = deep or level + 1 > MAX_SPLIT_DEPTH
+                todo += [(_JOIN, test, 0), (_TREE, plan.other, level + 1),  # type: ignore[union-attr]
+                         (_EMIT, plan.else_text, 0), (_TREE, plan.then, level + 1),  # type: ignore[union-attr]
+                         (_EMIT, plan.then_text, 0)]  # type: ignore[union-attr]
+        cursor.at, cursor.wraps, cursor.used = at, wraps, used
         return _DEEP if deep else built[0]
 
     def _read_test(self, rule: int, cursor: Cursor, out: list[str]) -> Compare | object | None:
@@ -203,15 +224,37 @@ class DirectMapper:
                 if j is None:
                     return _RAN_OUT
                 key.append(j)
-        chosen = tuple(key)
+        hit = self._lookup(tuple(key), shape[k])
+        out.append(hit[0])
+        return hit[1]
+
+    def _quick_test(self, rule: int, codons: Sequence[int],
+                    at: int) -> tuple[tuple[str, Compare | None], int] | None:
+        """``_read_test`` of a flat test rule read from ``codons[at:]`` with no restart.
+
+        The same codons, choices and cache as ``_read_test``; None when the rule is not
+        flat or the genotype could end (or restart) inside the test, for ``_read_test``.
+        """
+        reads = self._reads[rule]
+        if reads is None or at + reads[1] > len(codons):
+            return None
+        alternatives = reads[0]
+        k = codons[at] % len(alternatives)
+        key = [rule, k]
+        for j, size in enumerate(alternatives[k], at + 1):
+            key.append(codons[j] % size)
+        return self._lookup(tuple(key), self._shapes[rule][k]), at + 1 + len(alternatives[k])  # type: ignore[index]
+
+    def _lookup(self, chosen: tuple[int, ...],
+                items: tuple[int | str, ...]) -> tuple[str, Compare | None]:
+        """The text and test of a flat test's choices (rule, alternative, picks), cached."""
         hit = self._chosen.get(chosen)
         if hit is None:
-            hit = self._spell(shape[k], chosen[2:])
+            hit = self._spell(items, chosen[2:])
             if len(self._chosen) > _CACHE_LIMIT:
                 self._chosen.clear()
             self._chosen[chosen] = hit
-        out.append(hit[0])
-        return hit[1]
+        return hit
 
     def _spell(self, items: tuple[int | str, ...],
                picks: tuple[int, ...]) -> tuple[str, Compare | None]:
@@ -243,6 +286,20 @@ class DirectMapper:
 
 
 _TREE, _EMIT, _JOIN = 0, 1, 2
+_PASS, _LEAF, _SPLIT = 0, 1, 2
+
+
+def _reads(shape: tuple[tuple[int | str, ...], ...],
+           sizes: Sequence[int]) -> tuple[tuple[tuple[int, ...], ...], int]:
+    """A flat test rule's choice counts per alternative, and the most codons one reads."""
+    counts = tuple(tuple(sizes[item] for item in items if isinstance(item, int))
+                   for items in shape)
+    return counts, 1 + max(len(c) for c in counts)
+
+
+def _step(plan: _Plan) -> int:
+    """The plan's kind as a small int (``_derive`` compares ints, not classes)."""
+    return _PASS if isinstance(plan, _Pass) else _LEAF if isinstance(plan, _Leaf) else _SPLIT
 _RAN_OUT: Final = object()
 _DEFER: Final = object()
 _DEEP: Final = object()

@@ -17,16 +17,15 @@ def leaves(tree: Tree) -> list[Leaf]:
     """The leaves in pre-order (then before else), the order their ids follow."""
     found: list[Leaf] = []
     stack: list[Tree] = [tree]
-    while stack:
+    while stack:  # class checks, not ``match``: this runs for every individual
         node = stack.pop()
-        match node:
-            case Leaf():
-                found.append(node)
-            case Split(then=then, other=other):
-                stack.append(other)
-                stack.append(then)
-            case _:
-                raise TypeError(f"not a tree node: {type(node).__name__}")
+        if node.__class__ is Leaf:
+            found.append(node)  # type: ignore[arg-type]
+        elif node.__class__ is Split:
+            stack.append(node.other)  # type: ignore[union-attr]
+            stack.append(node.then)  # type: ignore[union-attr]
+        else:
+            raise TypeError(f"not a tree node: {type(node).__name__}")
     return found
 
 

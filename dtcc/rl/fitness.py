@@ -23,7 +23,7 @@ import numpy as np
 
 from dtcc.errors import ConfigError, DtccError
 from dtcc.ir.leaves import resolve_leaves
-from dtcc.ir.nodes import Action, Learned, Slot, Tree
+from dtcc.ir.nodes import Action, Leaf, Learned, Slot, Tree
 from dtcc.ir.program import Features
 from dtcc.ir.walk import leaves
 from dtcc.rl.closure import compile_tree
@@ -120,13 +120,17 @@ class TestResult:
     steps: int
 
 
-def fixed_actions(tree: Tree, n_actions: int, learned: int, slots: bool = False) -> list[int]:
+def fixed_actions(tree: Tree, n_actions: int, learned: int, slots: bool = False,
+                  found: Sequence[Leaf] | None = None) -> list[int]:
     """Per leaf id: a fixed leaf's action (or slot), ``learned`` for a ``Learned`` one.
+
+    ``found``, the tree's leaves when the caller has walked it already, saves a walk.
 
     Raises:
         DtccError: A fixed leaf names an action (or slot) the task does not have.
     """
-    found = leaves(tree)
+    if found is None:
+        found = leaves(tree)
     rows = [learned] * (max(leaf.id for leaf in found) + 1)
     for leaf in found:
         match leaf.output:

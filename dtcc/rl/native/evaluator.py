@@ -76,7 +76,8 @@ class NativeEvaluator:
         self._scaling = self._scaling_arrays(features)
         self._params = self._parameters()
         self._trees: OrderedDict[int, tuple[Tree, tuple[_Array, ...],
-                                            dict[tuple[int, int], _Array]]] = OrderedDict()
+                                            dict[tuple[int, int], _Array],
+                                            tuple[Leaf, ...]]] = OrderedDict()
         self._gymnasium: Evaluator | None = None
 
     def _scaling_arrays(self, features: Features | None) -> tuple[_Array, _Array]:
@@ -112,13 +113,13 @@ class NativeEvaluator:
             low = lower(tree)
             entry = self._trees[id(tree)] = (tree, (
                 low.nodes, low.values, low.code, low.consts,
-                np.array([low.root, low.stack], dtype=np.int64)), {})
+                np.array([low.root, low.stack], dtype=np.int64)), {}, low.leaves)
             if len(self._trees) > _CACHE_SIZE:
                 self._trees.popitem(last=False)
         actions = entry[2].get((n_actions, learned))
         if actions is None:
             actions = entry[2][n_actions, learned] = np.array(
-                fixed_actions(tree, n_actions, learned, self._slots), dtype=np.int64)
+                fixed_actions(tree, n_actions, learned, self._slots, entry[3]), dtype=np.int64)
         return *entry[1], actions
 
     def _decoding(self, table: ActionTable | None) -> tuple[int, _Array, _Array]:

@@ -16,7 +16,6 @@ from typing import Any, Final
 import numpy as np
 
 from dtcc.ir.nodes import BinOp, Call, Compare, Const, Expr, Leaf, Neg, Tree, Var
-from dtcc.ir.walk import splits
 
 __all__ = ["CMP_CODES", "OPCODES", "FlatTree", "lower"]
 
@@ -49,6 +48,8 @@ class FlatTree:
     """float64 constants of the bytecode."""
     stack: int
     """The deepest operand stack any test needs."""
+    leaves: tuple[Leaf, ...]
+    """The tree's leaves in pre-order (as ``dtcc.ir.walk.leaves``)."""
 
 
 class _Assembler:
@@ -134,25 +135,36 @@ def _row(test: Compare, assembler: _Assembler) -> tuple[list[int], float, int]:
 
 
 def lower(tree: Tree) -> FlatTree:
-    """The flat form of a tree (leaf ids are kept: they index the Q-table rows)."""
+    """The flat form of a tree (leaf ids are kept: they index the Q-table rows).
+
+    One pre-order pass: a split's row number is the order it is reached in, and its parent
+    learns it then (``dtcc.ir.walk.splits`` gives the same order). It runs for every new
+    individual, so it builds flat lists and makes each array once.
+    """
     if isinstance(tree, Leaf):
         return FlatTree(~tree.id, np.zeros((0, 7), np.int64), np.zeros(0), np.zeros((0, 2),
-                        np.int64), np.zeros(0), 1)
-    nodes = splits(tree)
-    index = {id(node): i for i, node in enumerate(nodes)}
+                        np.int64), np.zeros(0), 1, (tree,))
     assembler = _Assembler()
-    rows, values, stack = [], [], 2
-
-    def ref(child: Tree) -> int:
-        return ~child.id if isinstance(child, Leaf) else index[id(child)]
-
-    for node in nodes:
-        row, value, need = _row(node.test, assembler)
-        row[THEN], row[OTHER] = ref(node.then), ref(node.other)
-        rows.append(row)
+    rows: list[int] = []
+    values: list[float] = []
+    found: list[Leaf] = []
+    stack = 2
+    todo: list[tuple[Tree, int]] = [(tree, -1)]  # (node, the parent row cell pointing at it)
+    while todo:
+        node, cell = todo.pop()
+        if node.__class__ is Leaf:
+            found.append(node)  # type: ignore[arg-type]
+            rows[cell] = ~node.id  # type: ignore[union-attr]
+            continue
+        if cell >= 0:
+            rows[cell] = len(rows) // 7
+        row, value, need = _row(node.test, assembler)  # type: ignore[union-attr]
+        rows += row
         values.append(value)
         stack = max(stack, need)
+        todo.append((node.other, len(rows) - 7 + OTHER))  # type: ignore[union-attr]
+        todo.append((node.then, len(rows) - 7 + THEN))  # type: ignore[union-attr]
     code = np.array(assembler.code, dtype=np.int64).reshape(-1, 2)
-    return FlatTree(0, np.array(rows, dtype=np.int64), np.array(values, dtype=np.float64),
-                    code, np.array(assembler.consts, dtype=np.float64), stack)
-
+    return FlatTree(0, np.array(rows, dtype=np.int64).reshape(-1, 7),
+                    np.array(values, dtype=np.float64), code,
+                    np.array(assembler.consts, dtype=np.float64), stack, tuple(found))

@@ -181,11 +181,11 @@ class DirectMapper:
             else:
                 out.append(plan.lead)  # type: ignore[union-attr]
                 quick = self._quick_test(plan.test, codons, at)  # type: ignore[union-attr]
+                test: Compare | object | None
                 if quick is not None:
                     (text, test), start = quick
                     out.append(text)
-                    used += quick[1] - at
-                    at = start
+                    used, at = used + start - at, start
                 else:
                     cursor.at, cursor.wraps, cursor.used = at, wraps, used
                     test = self._read_test(plan.test, cursor, out)  # type: ignore[union-attr]

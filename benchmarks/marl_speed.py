@@ -4,7 +4,10 @@ In one process, rounds alternate between (a) Battlefield stepped with uniformly 
 actions for all 24 agents (the bare cost: the environment and the action dict) and (b)
 dtcc's training loop: 12 blue trees sampled from grammars/battlefield.bnf, the 34-feature
 stage on the raw observations, tree walks and IQL updates for every blue agent, red random.
-The ratio of the two costs per agent-step is the loop's overhead; with it, the wall time
+Both are timed in process CPU time (robust when other jobs share the cores; magent2 steps
+on the calling thread), after one warm-up episode of the loop (it loads the numba feature
+kernel once per process, as a run does before its first generation). The ratio of the two
+costs per agent-step is the loop's overhead; with it, the wall time
 of a full Table 6.3 run (41 generations × 60 teams × 400 episodes of 500 steps) is
 estimated for one core and for 16 (60 team evaluations per generation on 16 workers: four
 rounds). Writes benchmarks/results/marl_speed.json (scratch copy unless --write).
@@ -26,6 +29,8 @@ from dtcc.marl.iql import IQLParams
 from dtcc.marl.task import get_task
 from dtcc.resources import grammar_path
 
+CLOCK = time.process_time
+
 
 def bare(episodes: int, seed: int) -> tuple[float, int]:
     """Seconds and agent-steps of random stepping."""
@@ -33,14 +38,14 @@ def bare(episodes: int, seed: int) -> tuple[float, int]:
     env = task.make_env()
     rng = np.random.default_rng(seed)
     steps = 0
-    start = time.perf_counter()
+    start = CLOCK()
     for e in range(episodes):
         env.reset(seed=seed + e)
         while env.agents:
             actions = {a: int(rng.integers(21)) for a in env.agents}
             steps += len(actions)
             env.step(actions)
-    seconds = time.perf_counter() - start
+    seconds = CLOCK() - start
     env.close()
     return seconds, steps
 
@@ -65,25 +70,27 @@ def main() -> None:
     args = parser.parse_args()
     evaluator = TeamEvaluator("battlefield", 500, IQLParams())
     team = trees(0, 12)
+    evaluator(TeamJob(team, np.random.SeedSequence(10_000), 1))  # warm-up, not timed
     bare_s = bare_n = loop_s = loop_n = 0.0
     for r in range(args.rounds):
         s, n = bare(args.episodes, 100 * r)
         bare_s, bare_n = bare_s + s, bare_n + n
-        start = time.perf_counter()
+        start = CLOCK()
         result = evaluator(TeamJob(team, np.random.SeedSequence(r), args.episodes))
-        loop_s += time.perf_counter() - start
+        loop_s += CLOCK() - start
         loop_n += result.agent_steps
     evaluator.close()
     obs = np.random.default_rng(0).random((12, 13, 13, 9)).astype(np.float32)
     counts = np.full(12, 12)
-    start = time.perf_counter()
+    start = CLOCK()
     for _ in range(500):
         battlefield_features(obs, counts, counts)
-    features_us = (time.perf_counter() - start) / 500 * 1e6
+    features_us = (CLOCK() - start) / 500 * 1e6
     bare_rate, loop_rate = bare_n / bare_s, loop_n / loop_s
     episode_s = 500 * 24 / loop_rate
     full_episodes = 41 * 60 * 400
-    data = {"episodes_per_side": args.episodes * args.rounds, "trees": list(team),
+    data = {"episodes_per_side": args.episodes * args.rounds, "clock": "cpu",
+            "trees": list(team),
             "bare_agent_steps_per_s": round(bare_rate), "loop_agent_steps_per_s": round(loop_rate),
             "cost_ratio": round(bare_rate / loop_rate, 3),
             "features_us_per_step_12_agents": round(features_us, 1),

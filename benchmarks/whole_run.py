@@ -7,8 +7,12 @@ The config runs twice through the CLI in a subprocess, one worker, once with
 ``[fitness] backend = "gymnasium"`` and once with ``"native"`` (a copy of the config with
 that one line changed), same seed. Both runs must end with the same best policy (asserted:
 tree and metrics), so they did the same work. Reported per backend: wall seconds and the
-subprocess' CPU seconds (user + system, robust when other jobs share the cores); last line
-``whole_run_speedup=<gymnasium/native CPU>``. Writes ``whole_run_<config>.json``.
+subprocess' CPU seconds (user + system, robust when other jobs share the cores). Then each
+backend runs once more with ``generations = 0`` (imports, kernel load, the first
+population, test, simplification, outputs): the part of a run that does not grow with its
+length, and with it the ceiling of the ratio (gymnasium's whole run over native's fixed
+part). Last line ``whole_run_speedup=<gymnasium/native CPU>``. Writes
+``whole_run_<config>.json``.
 """
 
 from __future__ import annotations
@@ -29,16 +33,18 @@ from results_io import add_write_flag, command, provenance, save
 from dtcc.config import dump_toml, load
 
 
-def _with_backend(config: Path, backend: str, folder: Path) -> Path:
+def _with_backend(config: Path, backend: str, folder: Path,
+                  generations: int | None = None) -> Path:
     """A copy of ``config`` with ``[fitness] backend`` set and one worker.
 
     Its grammar is named by file name, so it resolves to the shipped grammar from anywhere.
     """
     cfg = load(config)
     grammar = replace(cfg.grammar, path=Path(cfg.grammar.path).name)
+    length = cfg.run.generations if generations is None else generations
     cfg = replace(cfg, grammar=grammar, fitness=replace(cfg.fitness, backend=backend),
-                  run=replace(cfg.run, workers=1))
-    path = folder / f"{backend}.toml"
+                  run=replace(cfg.run, workers=1, generations=length))
+    path = folder / f"{backend}-{length}.toml"
     with path.open("w", encoding="utf-8") as handle:  # a scratch config, not a result
         handle.write(dump_toml(cfg))
     return path
@@ -79,12 +85,21 @@ def main() -> None:
             policies[backend] = (policy["tree"], policy["metrics"])
             print(f"{backend:>9}: {report[backend]['wall_seconds']:7.1f} s wall, "
                   f"{report[backend]['cpu_seconds']:7.1f} s CPU", flush=True)
+        for backend in ("gymnasium", "native"):
+            fixed = run(_with_backend(args.config, backend, folder, 0), args.seed,
+                        folder / f"fixed-{backend}")
+            report[backend]["fixed_cpu_seconds"] = fixed["cpu_seconds"]
+            print(f"{backend:>9}: {fixed['cpu_seconds']:7.1f} s CPU with 0 generations",
+                  flush=True)
     assert policies["gymnasium"] == policies["native"], "the two backends' runs differ"
     report["same_policy"] = True
     report["whole_run_speedup"] = (report["gymnasium"]["cpu_seconds"]
                                    / report["native"]["cpu_seconds"])
+    report["speedup_ceiling"] = (report["gymnasium"]["cpu_seconds"]
+                                 / report["native"]["fixed_cpu_seconds"])
     report["provenance"] = provenance()
     save(f"whole_run_{args.config.stem}.json", report, args.write)
+    print(f"ceiling with free native search: {report['speedup_ceiling']:.1f}")
     print(f"whole_run_speedup={report['whole_run_speedup']:.1f}")
 
 

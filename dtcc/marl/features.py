@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 __all__ = ["BIN", "FEATURES", "N_FEATURES", "OBS_SHAPE", "battlefield_features",
-           "reference_features"]
+           "numpy_features", "reference_features"]
 
 Floats = NDArray[np.float64]
 
@@ -113,12 +113,27 @@ def battlefield_features(observations: NDArray[np.floating], allies: NDArray[np.
                          enemies: NDArray[np.integer]) -> Floats:
     """The ``(n, 34)`` features of ``n`` agents' ``(n, 13, 13, 9)`` observations.
 
+    The numba loop of ``dtcc.marl.features_kernel`` where numba is installed (the ``marl``
+    extra brings it), else :func:`numpy_features`; both give the same doubles.
+
     Args:
         observations: Raw magent2 observations (float32 is widened exactly).
         allies: Live agents of each agent's own team, itself included (the share removed
             from its own bin).
         enemies: Live agents of the other team (the divisor of the local densities).
     """
+    if _KERNEL is None:
+        return numpy_features(observations, allies, enemies)
+    obs = np.ascontiguousarray(observations)
+    out = np.empty((len(obs), N_FEATURES), dtype=np.float64)
+    _KERNEL(obs, np.asarray(allies, dtype=np.int64), np.asarray(enemies, dtype=np.int64),
+            BIN, out)
+    return out
+
+
+def numpy_features(observations: NDArray[np.floating], allies: NDArray[np.integer],
+                   enemies: NDArray[np.integer]) -> Floats:
+    """:func:`battlefield_features` as array operations over all agents at once."""
     obs = np.asarray(observations)
     n = len(obs)
     out = np.empty((n, N_FEATURES), dtype=np.float64)
@@ -135,6 +150,12 @@ def battlefield_features(observations: NDArray[np.floating], allies: NDArray[np.
     out[:, 22:26] = counts / divisor[:, None]
     out[:, 26:] = foe[:, _NEAR_R[4:], _NEAR_C[4:]]
     return out
+
+
+try:
+    from dtcc.marl.features_kernel import features_into as _KERNEL
+except ImportError:  # numba absent: the numpy face
+    _KERNEL = None
 
 
 def reference_features(obs: list[float], allies: int, enemies: int) -> list[float]:

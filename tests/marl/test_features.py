@@ -3,10 +3,17 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
+import pytest
 
-from dtcc.marl.features import N_FEATURES, battlefield_features, reference_features
+from dtcc.marl.features import (
+    N_FEATURES,
+    battlefield_features,
+    numpy_features,
+    reference_features,
+)
 from dtcc.marl.task import ACTIONS, BATTLEFIELD
 
 
@@ -43,11 +50,12 @@ def test_names_follow_tables_6_1_and_6_2() -> None:
     assert ACTIONS[13][1] == "attack above-left" and ACTIONS[20][1] == "attack below-right"
 
 
-def test_faces_agree_exactly_and_match_the_hand_count(recorded: list) -> None:
+@pytest.mark.parametrize("face", [battlefield_features, numpy_features])
+def test_faces_agree_exactly_and_match_the_hand_count(recorded: list, face: Any) -> None:
     obs = np.stack([o for o, _, _ in recorded])
     allies = np.array([a for _, a, _ in recorded])
     enemies = np.array([e for _, _, e in recorded])
-    vector = battlefield_features(obs, allies, enemies)
+    vector = face(obs, allies, enemies)
     assert vector.shape == (len(recorded), 34)
     for row, (o, a, e) in zip(vector, recorded, strict=True):
         assert row.tolist() == reference_features(o.ravel().tolist(), a, e)
@@ -56,7 +64,16 @@ def test_faces_agree_exactly_and_match_the_hand_count(recorded: list) -> None:
     assert vector[:, 12:22].any(axis=0).sum() >= 8  # the densities are really read
 
 
-def test_a_placed_enemy_and_wall_are_seen() -> None:
+def test_the_training_loop_uses_the_numba_face() -> None:
+    """The ``marl`` extra brings numba, so the fast face is the one the loop calls."""
+    import dtcc.marl.features as stage
+    from dtcc.marl.features_kernel import features_into
+
+    assert stage._KERNEL is features_into
+
+
+@pytest.mark.parametrize("face", [battlefield_features, numpy_features])
+def test_a_placed_enemy_and_wall_are_seen(face: Any) -> None:
     obs = np.zeros((1, 13, 13, 9), dtype=np.float32)
     obs[0, :, :, 7], obs[0, :, :, 8] = 0.5, 0.25  # bin (x 5, y 2)
     obs[0, 5, 5, 4] = obs[0, 5, 5, 5] = 1.0  # a live enemy above-left
@@ -64,7 +81,7 @@ def test_a_placed_enemy_and_wall_are_seen() -> None:
     obs[0, 7, 6, 1] = obs[0, 7, 6, 2] = 1.0  # an ally below: it blocks
     obs[0, 2, 5, 3] = 1.0 + 0.5  # own marker + own share (2 allies alive)
     obs[0, 0, 0, 3] = 0.5  # the other ally, in a bin above-left
-    x = battlefield_features(obs, np.array([2]), np.array([4]))[0]
+    x = face(obs, np.array([2]), np.array([4]))[0]
     assert x[2] == 1.0 and x[10] == 1.0 and x[26] == 1.0
     assert x[22] == 0.25 and x[23] == 0.25 and x[24] == 0.0
     assert x[12] == 0.5 and x[13] == 0.5 and x[14] == 0.0 and x[15] == 0.0

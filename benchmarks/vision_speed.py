@@ -5,11 +5,16 @@
 For each game (NoFrameskip-v4): ``--steps`` steps of bare stepping (pre-drawn random
 actions), then the same number of steps where a random two-kernel pipeline (a seeded
 CMA-ES-like genome and a depth-4 GP tree) picks every action from the raw frame, exactly as
-a fitness evaluation does; and the stage alone on recorded frames. Also ``ale_py``'s
-threaded ``AtariVectorEnv`` with its defaults overridden to the thesis' setup (RGB
+a fitness evaluation does; and the stage alone on every 10th frame of that run (a scanner
+updates from the previous frame it saw, so these gaps cost more than consecutive frames).
+Also ``ale_py``'s threaded ``AtariVectorEnv`` with its defaults overridden to the thesis' setup (RGB
 210 x 160, no frame stack, frame skip 1, no max-pooling, no no-op starts, no reward
 clipping, no fire reset): bare steps per second over ``--vector-envs`` environments on one
-thread. Writes ``vision_speed.json`` (``--write``: the tracked copy).
+thread. Per game, the two sides alternate in ``--rounds`` rounds and are timed in process
+CPU time (ALE steps on the calling thread; CPU time is robust when other jobs share the
+cores), after one untimed pipeline step that loads the numba scanner, as a worker does
+once. The vector environment's figure is wall time (it runs its own thread). Writes
+``vision_speed.json`` (``--write``: the tracked copy).
 """
 
 from __future__ import annotations
@@ -28,22 +33,23 @@ from dtcc.vision.gp import GPParams, random_tree
 from dtcc.vision.stage import VisionStage, quantise
 
 GAMES = ("PongNoFrameskip-v4", "BowlingNoFrameskip-v4", "BoxingNoFrameskip-v4")
+CLOCK = time.process_time
 
 
 def _bare(env: Any, actions: np.ndarray) -> float:
     reset_episode(env, 0)
-    start = time.perf_counter()
+    start = CLOCK()
     for a in actions.tolist():
         _, _, term, trunc, _ = env.step(a)
         if term or trunc:
             reset_episode(env, 0)
-    return time.perf_counter() - start
+    return CLOCK() - start
 
 
 def _pipeline(env: Any, act: Any, steps: int) -> tuple[float, list[np.ndarray]]:
     frame = reset_episode(env, 0)
     kept: list[np.ndarray] = []
-    start = time.perf_counter()
+    start = CLOCK()
     for i in range(steps):
         frame, _, term, trunc, _ = env.step(act(frame))
         if i % 10 == 0:
@@ -51,24 +57,31 @@ def _pipeline(env: Any, act: Any, steps: int) -> tuple[float, list[np.ndarray]]:
         if term or trunc:
             frame = reset_episode(env, 0)
             act.scanner = None
-    return time.perf_counter() - start, kept
+    return CLOCK() - start, kept
 
 
-def measure(game: str, steps: int, seed: int) -> dict[str, Any]:
+def measure(game: str, steps: int, seed: int, rounds: int) -> dict[str, Any]:
     task = atari_task(game)
     rng = np.random.default_rng(seed)
     stage = VisionStage(quantise(rng.normal(0, 0.1, 150), 2))
     tree = random_tree(rng, GPParams(n_inputs=4, n_actions=task.n_actions), full=True)
     env = make_env(game)
-    reset_episode(env, 0)
-    bare = _bare(env, rng.integers(task.n_actions, size=steps))
-    piped, frames = _pipeline(env, pipeline_act(stage, tree), steps)
+    act = pipeline_act(stage, tree)
+    act(reset_episode(env, 0))  # loads the compiled scanner: once per process, untimed
+    bare = piped = 0.0
+    frames: list[np.ndarray] = []
+    for _ in range(rounds):
+        bare += _bare(env, rng.integers(task.n_actions, size=steps // rounds))
+        act.scanner = None
+        seconds, kept = _pipeline(env, act, steps // rounds)
+        piped, frames = piped + seconds, frames + kept
+    steps = steps // rounds * rounds
     env.close()
     scanner = stage.scanner(frames[0])
-    start = time.perf_counter()
+    start = CLOCK()
     for f in frames:
         scanner.coordinates(f)
-    stage_seconds = (time.perf_counter() - start) / len(frames)
+    stage_seconds = (CLOCK() - start) / len(frames)
     return {"game": game, "steps": steps, "bare_steps_per_s": round(steps / bare, 1),
             "pipeline_steps_per_s": round(steps / piped, 1),
             "pipeline_over_bare": round(piped / bare, 3),
@@ -100,15 +113,17 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=3000)
     parser.add_argument("--vector-envs", type=int, default=4)
+    parser.add_argument("--rounds", type=int, default=3, help="alternations per game")
     parser.add_argument("--seed", type=int, default=0)
     add_write_flag(parser)
     args = parser.parse_args()
-    rows = [measure(game, args.steps, args.seed) for game in GAMES]
+    rows = [measure(game, args.steps, args.seed, args.rounds) for game in GAMES]
     for row in rows:
         print(json.dumps(row))
     vec = vector(GAMES[0], args.steps, args.vector_envs)
     print(json.dumps({"vector": vec}))
-    save("vision_speed.json", {"games": rows, "vector_env_pong": vec}, args.write)
+    save("vision_speed.json", {"games": rows, "clock": "cpu", "rounds": args.rounds,
+                               "vector_env_pong": vec}, args.write)
 
 
 if __name__ == "__main__":

@@ -19,7 +19,7 @@ integer numerator, whose magnitude stays below 75 * 255 * 32768 < 2**31. So nump
 sums of integers below 2**53 are exact in any order), pure Python ints and C ``long`` all
 compute the same integers and find the same argmax, with no floating-point rounding at all.
 
-Speed: the evaluation here subtracts a background colour ``b`` first. Every valid window
+Speed: the numpy scanner subtracts a background colour ``b`` first. Every valid window
 holds all 75 taps, so ``sum(q * (v - b))`` differs from ``sum(q * v)`` by the same constant
 at every position, and the argmax is unchanged for *any* ``b``; with ``b`` the frame's most
 common colour only the few non-background pixels contribute, scattered with one
@@ -168,16 +168,27 @@ def _argmax(response: NDArray[Any], out: int) -> tuple[int, ...]:
 class Scanner:
     """``coordinates`` of one stage, fast: the response of ``B`` once, then sparse changes.
 
-    ``conv(v) = conv(B) + conv(v - B)`` holds exactly in integers for any image ``B``; with
-    ``B`` a frame of the same game, ``v - B`` is zero except where objects moved, so each
-    frame costs one scatter of its few changed pixels (``bincount``: float64 sums of
-    integers below 2**53, exact in any order). When more than an eighth of the pixels
-    changed (a new scene), that frame becomes ``B``.
+    ``conv(v) = conv(B) + conv(v - B)`` holds exactly in integers for any image ``B``. The
+    numpy face takes ``B`` a frame of the same game (``background``), so ``v - B`` is zero
+    except where objects moved and each frame costs one scatter of its few changed pixels
+    (``bincount``: float64 sums of integers below 2**53, exact in any order); when more
+    than an eighth of the pixels changed (a new scene), that frame becomes ``B``. The
+    compiled face (``dtcc.vision.scan_kernel``) takes ``B`` the previous frame, starting
+    from an all-zero image.
     """
 
     def __init__(self, stage: VisionStage, background: NDArray[np.uint8]) -> None:
         self.stage = stage
-        self._rebase(background)
+        self._first: NDArray[np.uint8] | None = background  # numpy state: built on first use
+        cells = stage.k * stage.out * stage.out
+        self._rows = np.asarray(source_index(stage.size, FRAME_ROWS - stage.crop_top),
+                                dtype=np.int64) + stage.crop_top
+        self._cols = np.asarray(source_index(stage.size, FRAME_COLS), dtype=np.int64)
+        self._kernels = np.ascontiguousarray(stage.kernels, dtype=np.int64)
+        # The compiled loop's state: the last image and its response, from all zeros.
+        self._image = np.zeros((stage.size, stage.size, CHANNELS), dtype=np.uint8)
+        self._response = np.zeros((stage.k, cells // stage.k), dtype=np.int64)
+        self._coords = np.zeros(2 * stage.k, dtype=np.int64)
         taps = stage._taps  # (k, 25, 3)
         self.taps_t = np.ascontiguousarray(taps.transpose(0, 2, 1))  # (k, 3, 25)
         self.targets = _targets(stage.size, stage.out)
@@ -191,7 +202,25 @@ class Scanner:
             np.float64)
 
     def coordinates(self, frame: NDArray[np.uint8]) -> tuple[int, ...]:
-        """The same coordinates as ``VisionStage.coordinates``, exactly."""
+        """The same coordinates as ``VisionStage.coordinates``, exactly.
+
+        With numba installed (the ``atari`` extra brings it) one compiled loop does the
+        work, updating from the previous frame (``dtcc.vision.scan_kernel``); else the
+        array operations of ``numpy_coordinates``, around the background.
+        """
+        if _SCAN is None:
+            return self.numpy_coordinates(frame)
+        if frame.shape != (FRAME_ROWS, FRAME_COLS, CHANNELS):
+            raise DtccError("frame", f"expected 210 x 160 x 3, got {frame.shape}")
+        _SCAN(frame, self._rows, self._cols, self._kernels, self._image, self._response,
+              self._coords)
+        return tuple(self._coords.tolist())
+
+    def numpy_coordinates(self, frame: NDArray[np.uint8]) -> tuple[int, ...]:
+        """``coordinates`` by numpy array operations (no numba needed)."""
+        if self._first is not None:
+            self._rebase(self._first)
+            self._first = None
         stage = self.stage
         image = stage.preprocess(frame)
         img = image.reshape(-1, CHANNELS)
@@ -212,6 +241,12 @@ class Scanner:
         response = np.bincount(at, weights=weights[:, valid].reshape(-1),
                                minlength=stage.k * cells).reshape(stage.k, cells) + self.base
         return _argmax(response, out)
+
+
+try:
+    from dtcc.vision.scan_kernel import scan as _SCAN
+except ImportError:  # numba absent: the numpy scanner
+    _SCAN = None
 
 
 @functools.lru_cache(maxsize=4)

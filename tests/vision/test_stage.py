@@ -94,13 +94,23 @@ def test_ties_go_to_the_first_maximum_in_row_major_order() -> None:
 
 
 @pytest.mark.parametrize("game", GAMES)
-def test_the_sparse_scanner_equals_the_75_tap_definition(game: str) -> None:
+@pytest.mark.parametrize("face", ["coordinates", "numpy_coordinates"])
+def test_the_sparse_scanner_equals_the_75_tap_definition(game: str, face: str) -> None:
+    """Both scanners (numba loop, numpy) give the definition's coordinates, frame by frame."""
     frames = recorded(game, 400)
     for seed in range(3):
         stage = random_stage(seed)
         scanner = stage.scanner(frames[0])
         for frame in frames[::8]:
-            assert scanner.coordinates(frame) == stage.coordinates(frame)
+            assert getattr(scanner, face)(frame) == stage.coordinates(frame)
+
+
+def test_the_scanner_uses_the_numba_loop() -> None:
+    """The ``atari`` extra brings numba, so evaluations run the compiled scanner."""
+    from dtcc.vision import stage as module
+    from dtcc.vision.scan_kernel import scan
+
+    assert module._SCAN is scan
 
 
 def test_the_response_is_the_integer_correlation() -> None:

@@ -10,7 +10,8 @@ from typing import Any
 
 from dtcc.artifacts import write_bytes
 
-__all__ = ["actions_plot", "fitness_plot", "save_figure"]
+__all__ = ["actions_plot", "fitness_plot", "generation_axes", "save_figure",
+           "save_generation_figure"]
 
 
 def fitness_plot(
@@ -22,21 +23,36 @@ def fitness_plot(
     threshold: float | None = None,
 ) -> Path:
     """Best and mean fitness per generation (the thesis' Figures 3.2–3.7), written atomically."""
+    fig, ax = generation_axes()
+    ax.plot(generations, best, label="best", color="tab:blue", linewidth=2)
+    ax.plot(generations, mean, label="mean (valid)", color="tab:orange", linewidth=1)
+    if threshold is not None:
+        ax.axhline(threshold, color="tab:green", linestyle="--", linewidth=1, label="solved")
+    return save_generation_figure(fig, ax, path, title, "fitness (mean training return)")
+
+
+def generation_axes() -> tuple[Any, Any]:
+    """A figure and axes for curves over generations, the size every run kind's figure has."""
     import matplotlib
 
     matplotlib.use("Agg")
     from matplotlib import pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(7, 4), dpi=110)
-    ax.plot(generations, best, label="best", color="tab:blue", linewidth=2)
-    ax.plot(generations, mean, label="mean (valid)", color="tab:orange", linewidth=1)
-    if threshold is not None:
-        ax.axhline(threshold, color="tab:green", linestyle="--", linewidth=1, label="solved")
+    return plt.subplots(figsize=(7, 4), dpi=110)
+
+
+def save_generation_figure(fig: Any, ax: Any, path: str | os.PathLike[str], title: str,
+                           ylabel: str, legend: str = "lower right",
+                           figure_legend: bool = False) -> Path:
+    """Label, title, grid and legend a ``generation_axes`` figure, then ``save_figure`` it.
+
+    ``figure_legend`` puts one legend on the figure (it then lists twin axes' curves too).
+    """
     ax.set_xlabel("generation")
-    ax.set_ylabel("fitness (mean training return)")
+    ax.set_ylabel(ylabel)
     ax.set_title(title)
     ax.grid(alpha=0.3)
-    ax.legend(loc="lower right")
+    (fig if figure_legend else ax).legend(loc=legend)
     fig.tight_layout()
     return save_figure(fig, path)
 

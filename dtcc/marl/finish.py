@@ -21,7 +21,7 @@ from dtcc.marl.task import MultiAgentTask, get_task
 from dtcc.marl.team import Agent, Team
 from dtcc.marl.testing import test_team, with_coverage
 from dtcc.metrics import complexity, depth, splits
-from dtcc.plots import save_figure
+from dtcc.plots import generation_axes, save_generation_figure
 from dtcc.policy import LeafStats
 from dtcc.run import LogRows, RunDir
 from dtcc.workspace import resolve_grammar
@@ -60,26 +60,16 @@ def build_team(config: TeamConfig, bests: Sequence[AgentBest | None], command: s
 
 def team_plot(path: Path, rows: LogRows, title: str) -> Path:
     """Max and mean fitness per generation (thesis Figure 6.3), and the teams' kills."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from matplotlib import pyplot as plt
-
     gens = [int(r["generation"]) for r in rows]
-    fig, ax = plt.subplots(figsize=(7, 4), dpi=110)
+    fig, ax = generation_axes()
     ax.plot(gens, [r["best"] for r in rows], label="max", color="tab:blue", linewidth=2)
     ax.plot(gens, [r["mean"] for r in rows], label="mean (valid)", color="tab:orange")
-    ax.set_xlabel("generation")
-    ax.set_ylabel("fitness (70th percentile of returns)")
     kills = ax.twinx()
     kills.plot(gens, [r["kills_mean"] for r in rows], color="tab:red", linestyle=":",
                label="mean team kills")
     kills.set_ylabel("team kills per episode")
-    ax.set_title(title)
-    ax.grid(alpha=0.3)
-    fig.legend(loc="lower right")
-    fig.tight_layout()
-    return save_figure(fig, path)
+    return save_generation_figure(fig, ax, path, title, "fitness (70th percentile of returns)",
+                                  figure_legend=True)
 
 
 def finish_team(config: TeamConfig, run_dir: RunDir, bests: Sequence[AgentBest | None],

@@ -18,7 +18,7 @@ import numpy as np
 
 from dtcc.ir.nodes import Tree
 from dtcc.passes import deadcode, merge
-from dtcc.plots import save_figure
+from dtcc.plots import generation_axes, save_generation_figure
 from dtcc.policy import Policy
 from dtcc.rl.closure import compile_tree
 from dtcc.run import LogRows, RunDir
@@ -33,31 +33,16 @@ from dtcc.vision.testing import pipeline_returns, summary
 __all__ = ["evaluations_plot", "finish_pipeline", "fitness_figure", "simplified"]
 
 
-def _figure() -> tuple[Any, Any]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from matplotlib import pyplot as plt
-
-    return plt.subplots(figsize=(7, 4), dpi=110)
-
-
 def fitness_figure(path: str | os.PathLike[str], rows: LogRows, title: str) -> Path:
     """Figure 5.5's left half: best pair score per generation, best ever, mean tree fitness."""
-    fig, ax = _figure()
+    fig, ax = generation_axes()
     gens = [int(r["generation"]) for r in rows]
     ax.plot(gens, [r["best_ever"] for r in rows], label="best ever", color="tab:blue",
             linewidth=2)
     ax.plot(gens, [r["best"] for r in rows], label="best this generation", color="tab:cyan")
     ax.plot(gens, [r["mean_tree"] for r in rows], label="mean tree fitness (max over pairs)",
             color="tab:orange", linewidth=1)
-    ax.set_xlabel("generation")
-    ax.set_ylabel("mean episode return")
-    ax.set_title(title)
-    ax.grid(alpha=0.3)
-    ax.legend(loc="lower right")
-    fig.tight_layout()
-    return save_figure(fig, path)
+    return save_generation_figure(fig, ax, path, title, "mean episode return")
 
 
 def evaluations_plot(path: str | os.PathLike[str], rows: LogRows, title: str) -> Path:
@@ -69,17 +54,12 @@ def evaluations_plot(path: str | os.PathLike[str], rows: LogRows, title: str) ->
         total_p += int(r["pairs"])
         done.append(total_e)
         pairs.append(total_p)
-    fig, ax = _figure()
+    fig, ax = generation_axes()
     ax.plot(gens, pairs, label="without clustering", color="tab:gray", linestyle="--")
     ax.plot(gens, done, label="with DBSCAN clustering", color="tab:blue", linewidth=2)
     saved = 1 - total_e / total_p if total_p else 0.0
-    ax.set_title(f"{title}: {saved:.0%} of evaluations saved")
-    ax.set_xlabel("generation")
-    ax.set_ylabel("cumulative evaluations")
-    ax.grid(alpha=0.3)
-    ax.legend(loc="upper left")
-    fig.tight_layout()
-    return save_figure(fig, path)
+    return save_generation_figure(fig, ax, path, f"{title}: {saved:.0%} of evaluations saved",
+                                  "cumulative evaluations", legend="upper left")
 
 
 def simplified(tree: Tree, out: int, n_inputs: int) -> Tree:

@@ -146,7 +146,7 @@ def test_lost_scheduler_is_one_line_and_resume_ends_as_uninterrupted(tmp_path: P
 def test_ctrl_c_to_the_terminal_finishes_the_generation_and_closes_the_cluster(
         tmp_path: Path) -> None:
     # A terminal's Ctrl-C reaches every process of its group, the workers included.
-    config = tiny_cartpole(tmp_path / "c.toml", tmp_path / "run", n_p=16, generations=200,
+    config = tiny_cartpole(tmp_path / "c.toml", tmp_path / "run", n_p=16, generations=100_000,
                            workers=2)
     proc = subprocess.Popen([sys.executable, "-m", "dtcc.cli", "evolve", str(config),
                              "--scheduler", "local"], stdout=subprocess.DEVNULL,

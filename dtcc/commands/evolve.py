@@ -13,7 +13,7 @@ from rich.console import Console
 from rich.table import Table
 
 from dtcc.commands.simplify import removals, report
-from dtcc.config import GrammarConfig, RunConfig, TaskConfig
+from dtcc.config import GrammarConfig, RunConfig, TaskConfig, task_kind
 from dtcc.config import load as load_config
 from dtcc.errors import ConfigError
 from dtcc.evolve import evolve
@@ -152,10 +152,12 @@ def _evolve(
 
 
 def _team(config: Path, grammar: str | None, env: str | None, population: int | None) -> bool:
-    """Whether the config is a team run (``[task] kind = "team"``, thesis chapter 6)."""
-    from dtcc.marl.config import is_team_config
+    """Whether the config is a team run (``[task] kind = "team"``, thesis chapter 6).
 
-    if not is_team_config(config):
+    Read with ``task_kind`` rather than ``dtcc.marl``, whose import brings numba's feature
+    kernel: a gymnasium run should not pay for it.
+    """
+    if task_kind(config) != "team":
         return False
     if grammar is not None or env is not None or population is not None:
         raise ConfigError("dtcc evolve", "--grammar, --env and --population do not apply "

@@ -12,9 +12,8 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from fractions import Fraction
 from typing import Any, Final
-
-import sympy
 
 from dtcc.emit.common import stage_code
 from dtcc.ir.nodes import BinOp, Call, Compare, Const, Expr, Neg, Var
@@ -24,7 +23,6 @@ from dtcc.ir.semantics import ARITHMETIC, ATOM, COMPARISONS
 __all__ = ["Phrase", "describe", "number", "symbols"]
 
 _SUPERSCRIPT: Final = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
-_EXACT_CALLS: Final = {"abs": sympy.Abs, "min": sympy.Min, "max": sympy.Max}
 
 Escape = Callable[[str], str]
 
@@ -43,6 +41,8 @@ def _exact(value: Any) -> str:
     as_float = float(value)
     if value == 0 or (math.isfinite(as_float) and abs(as_float) > 1e-300):
         return number(as_float)
+    import sympy
+
     exponent = int(sympy.floor(sympy.log(abs(value), 10)))
     mantissa = float(value / sympy.Integer(10) ** exponent)
     if abs(round(mantissa, 3)) >= 10.0:
@@ -113,6 +113,8 @@ def _prose(node: Expr, names: list[str]) -> tuple[str, int]:
 
 
 def _to_sympy(node: Expr, inputs: list[Any]) -> Any:
+    import sympy
+
     match node:
         case Const(value=value):
             return sympy.Rational(value)
@@ -124,13 +126,18 @@ def _to_sympy(node: Expr, inputs: list[Any]) -> Any:
             return ARITHMETIC[op].exact(_to_sympy(left, inputs), _to_sympy(right, inputs))
         case Call(fn=fn, args=args):
             values = [_to_sympy(a, inputs) for a in args]
-            return _EXACT_CALLS[fn](*values)
+            return {"abs": sympy.Abs, "min": sympy.Min, "max": sympy.Max}[fn](*values)
         case _:
             raise TypeError(f"not an expression node: {type(node).__name__}")
 
 
 def _linear(test: Compare, program: Program) -> tuple[dict[int, Any], Any] | None:
     """Raw-unit weights and constant of ``left - right`` when the test is linear, else None."""
+    simple = _one_input(test, program)
+    if simple is not None:
+        return simple
+    import sympy
+
     raw = [sympy.Symbol(f"x{i}", real=True) for i in range(len(program.inputs))]
     tree_inputs = [x if derived is None else _to_sympy(derived, raw)
                    for x, derived in zip(raw, stage_code(program).derived, strict=True)]
@@ -149,6 +156,22 @@ def _linear(test: Compare, program: Program) -> tuple[dict[int, Any], Any] | Non
         return None
     weights = {i: poly.coeff_monomial(x) for i, x in enumerate(raw) if poly.coeff_monomial(x) != 0}
     return weights, poly.coeff_monomial(1)
+
+
+def _one_input(test: Compare, program: Program) -> tuple[dict[int, Any], Any] | None:
+    """``_linear`` of ``x op c`` on a raw input, without sympy (most trees' every test).
+
+    The weight is 1 and the constant −c, exactly; sympy (a third of a second to import)
+    is only needed for derived inputs, several inputs or arithmetic.
+    """
+    left, right = test.left, test.right
+    if not (isinstance(left, Var) and isinstance(right, Const)):
+        return None
+    value = right.value
+    if stage_code(program).derived[left.index] is not None or not (
+            value == 0 or 1e-300 < abs(value) < math.inf):
+        return None
+    return {left.index: Fraction(1)}, -Fraction(value)
 
 
 def _solved(weights: dict[int, Any], constant: Any,

@@ -40,8 +40,6 @@ from fractions import Fraction
 from functools import lru_cache
 from typing import TypeAlias
 
-from sympy.solvers.simplex import InfeasibleLPError, UnboundedLPError, linprog
-
 from dtcc.errors import IRError
 from dtcc.ir.interpret import test as evaluate_test
 from dtcc.ir.nodes import Compare, Const, Leaf, Split, Tree, Var
@@ -299,10 +297,14 @@ def _tighter(old: End, new: End, upper: bool) -> End:
 
 
 Matrix: TypeAlias = list[list[Fraction]]
+"""Rows of exact rationals. sympy's simplex is imported where an LP runs: most trees
+(orthogonal ones) never need it, and importing sympy costs a third of a second."""
 
 
 def _lp_feasible(rows: frozenset[Constraint], box: dict[int, tuple[float, float]]) -> bool:
     """Exact feasibility by simplex; strict rows get a shared slack ``t`` that must be > 0."""
+    from sympy.solvers.simplex import InfeasibleLPError, UnboundedLPError, linprog
+
     strict = any(row.rel == "<" for row in rows)
     upper, limits, equal, targets, objective = _matrices(rows, box, strict)
     try:
@@ -365,6 +367,8 @@ def witness(rows: Sequence[Constraint], box: Box) -> dict[int, Fraction] | None:
     away from the boundaries when it can; without room it may lie on a non-strict one.
     ``None`` when infeasible or too big.
     """
+    from sympy.solvers.simplex import InfeasibleLPError, UnboundedLPError, linprog
+
     live = tuple(row for row in rows if not row.form.is_constant)
     if any(not _holds(row.rel, row.form.const) for row in rows if row.form.is_constant):
         return None

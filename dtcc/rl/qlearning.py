@@ -126,9 +126,9 @@ class UniformStream:
 
     def refill(self) -> list[float]:
         """A fresh batch (the old one is used up); resets the position."""
-        self.buffer = self.rng.random(_BATCH).tolist()
-        self.position = 0
-        return self.buffer
+        batch: list[float] = self.rng.random(_BATCH).tolist()
+        self.buffer, self.position = batch, 0
+        return batch
 
     def next(self) -> float:
         """The next uniform (the reference path; the fast loop inlines this)."""

@@ -182,3 +182,21 @@ def test_every_negative_number_on_the_sheet_has_the_true_minus() -> None:
     sheet = render(policy, "markdown", "policy")["policy.md"]
     assert "−4.8 … 4.8" in sheet and "−0.018" in sheet
     assert re.search(r"(?<![\w.])-\d", sheet) is None
+
+
+@pytest.mark.parametrize("op", ["<", "<=", ">", ">=", "==", "!="])
+def test_one_input_tests_read_as_sympy_solves_them(op: str,
+                                                   monkeypatch: pytest.MonkeyPatch) -> None:
+    """The sympy-free path for ``x op c`` gives the words the exact algebra gives."""
+    import random
+
+    from dtcc.emit import prose
+
+    rng = random.Random(op)
+    values = [0.0, -0.0, 1e-299, -2.5e-300, 1e300, -1e308, 0.1, -3.0] + [
+        rng.uniform(-1, 1) * 10.0 ** rng.randint(-12, 12) for _ in range(40)]
+    program = policies.cartpole().program
+    tests = [Compare(op, Var(i % 4), Const(v)) for i, v in enumerate(values)]
+    fast = [prose.describe(t, program, md) for t in tests]
+    monkeypatch.setattr(prose, "_one_input", lambda test, program: None)
+    assert fast == [prose.describe(t, program, md) for t in tests]

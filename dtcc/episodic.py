@@ -12,7 +12,7 @@ from __future__ import annotations
 import statistics
 from collections.abc import Callable
 from dataclasses import dataclass, replace
-from typing import Any, NamedTuple, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
@@ -30,12 +30,16 @@ from dtcc.rl import (
     EarlyStopping,
     TrainResult,
     make_evaluator,
+    resolve_backend,
     warm_up,
 )
 from dtcc.run import Generations, Reporter, RunDir, RunOutcome, Saved, drive, make_executor
 from dtcc.run.rundir import rows_from_lists
 from dtcc.tasks import TaskSpec
 from dtcc.workspace import grammar_for, task_for
+
+if TYPE_CHECKING:
+    from dtcc.rl.native.genomap import FlatGenome
 
 __all__ = ["LOG_COLUMNS", "Best", "EpisodicGenerations", "Evaluation", "FitnessWorker", "Job",
            "Mapped", "Mapper", "TreeCache", "fingerprint", "log_row", "open_run", "read_best",
@@ -47,17 +51,19 @@ LOG_COLUMNS = ("generation", "best", "mean", "median", "valid_share", "evaluatio
 
 @dataclass(frozen=True, slots=True)
 class Job:
-    """One fitness evaluation: a phenotype (None for an invalid genotype) and its seed.
+    """One fitness evaluation: what to evaluate, and its seed.
 
-    ``table`` is the action set a continuous task's slots index (co-evolution), else None.
-    ``tree`` is the phenotype's tree when the parent built it directly (else the worker
-    parses ``phenotype``).
+    ``flat`` holds the kernel arrays when the parent mapped the genotype straight to them
+    (native backend); else ``tree`` is its tree when the parent built it directly, else the
+    worker parses ``phenotype``. All three None: an invalid genotype. ``table`` is the
+    action set a continuous task's slots index (co-evolution), else None.
     """
 
     phenotype: str | None
     seed: np.random.SeedSequence
     table: ActionTable | None = None
     tree: Tree | None = None
+    flat: FlatGenome | None = None
 
     @staticmethod
     def of(mapped: Mapped | None, seed: np.random.SeedSequence,
@@ -65,14 +71,30 @@ class Job:
         """The job evaluating a mapped genotype (None: an invalid one)."""
         if mapped is None:
             return Job(None, seed, table)
+        if mapped.flat is not None:  # the text is not needed to evaluate: not made here
+            return Job(None, seed, table, None, mapped.flat)
         return Job(mapped.phenotype, seed, table, mapped.tree)
 
 
-class Mapped(NamedTuple):
-    """A genotype's phenotype text and, when the parent built it directly, its tree."""
+class Mapped:
+    """A genotype's phenotype text, its tree when built directly, its arrays when flat.
 
-    phenotype: str
-    tree: Tree | None
+    With flat arrays the text is made on first use (for a new best, say), by the direct
+    mapper from the genotype: most individuals never need it.
+    """
+
+    __slots__ = ("_text", "flat", "tree")
+
+    def __init__(self, phenotype: str | Callable[[], str], tree: Tree | None = None,
+                 flat: FlatGenome | None = None) -> None:
+        self._text, self.tree, self.flat = phenotype, tree, flat
+
+    @property
+    def phenotype(self) -> str:
+        """The phenotype text (the derivation's terminals)."""
+        if not isinstance(self._text, str):
+            self._text = self._text()
+        return self._text
 
 
 @dataclass(frozen=True, slots=True)
@@ -103,6 +125,12 @@ class FitnessWorker:
 
     def __call__(self, job: Job) -> Evaluation:
         """Train the job's tree and report its fitness (−1000 for an invalid genotype)."""
+        if job.flat is not None:
+            flat = getattr(self._evaluator, "train_flat", None)
+            if flat is None:
+                raise DtccError("fitness", "flat jobs need the native backend's evaluator")
+            done: TrainResult = flat(job.flat, job.seed, job.table)
+            return Evaluation(done.fitness, done.q, done.visits, done.steps)
         if job.phenotype is None:
             return Evaluation(INVALID_FITNESS)
         tree = job.tree if job.tree is not None else self._trees(job.phenotype)
@@ -159,20 +187,45 @@ class Mapper:
 
     With ``task`` and a grammar of the thesis' shape, ``dtcc.ge.direct`` builds the tree in
     the same derivation walk, so workers need not read the text back; otherwise the tree is
-    None and the workers parse the text (``TreeCache``).
+    None and the workers parse the text (``TreeCache``). With ``flat`` as well (the run
+    evaluates natively), ``dtcc.rl.native.genomap`` maps straight to the kernels' arrays and
+    the text waits until asked for.
     """
 
-    def __init__(self, grammar: Grammar, max_wraps: int, task: Signature | None = None) -> None:
+    def __init__(self, grammar: Grammar, max_wraps: int, task: Signature | None = None,
+                 flat: bool = False) -> None:
         self.grammar, self.max_wraps = grammar, max_wraps
         self.direct = None if task is None else DirectMapper.of(grammar, task)
+        self.flat: Any = None
+        if flat and self.direct is not None:
+            from dtcc.rl.native.genomap import FlatMapper  # imports numba: native runs only
+
+            self.flat = FlatMapper.of(self.direct, max_wraps)
 
     def __call__(self, genotype: np.ndarray[Any, Any]) -> Mapped | None:
         """The phenotype, or None for a genotype that maps to nothing."""
+        if self.flat is not None:
+            from dtcc.rl.native.genomap import DEFER, FlatGenome
+
+            got = self.flat(genotype)
+            if got is None:
+                return None
+            if isinstance(got, FlatGenome):
+                kept = np.array(genotype)  # GE may reuse the array before the text is asked for
+                return Mapped(lambda: self._text(kept), None, got)
+            assert got is DEFER
         if self.direct is not None:
             built = self.direct(genotype, self.max_wraps)
             return None if built is None else Mapped(*built)
         mapping = self.grammar.map(genotype, max_wraps=self.max_wraps)
         return None if mapping is None else Mapped(mapping.phenotype, None)
+
+    def _text(self, genotype: np.ndarray[Any, Any]) -> str:
+        """The phenotype text of a genotype the flat mapper mapped (so it maps)."""
+        assert self.direct is not None
+        built = self.direct(genotype, self.max_wraps)
+        assert built is not None
+        return built[0]
 
 
 class TreeCache:
@@ -268,10 +321,12 @@ def run_episodic(config: RunConfig, run_dir: RunDir, kind: str,
     """
     if grammar is None:
         grammar = grammar_for(config, task_for(config))
-    mapper = Mapper(grammar, config.grammar.max_wraps, task_for(config).signature)
+    task, features = task_for(config), Features(config.task.features)
+    native = resolve_backend(config.fitness.backend, task, features) == "native"
+    mapper = Mapper(grammar, config.grammar.max_wraps, task.signature, flat=native)
     saved = open_run(config, run_dir, kind, resume=resume, force=force)
     # Compiled once here, so forked workers inherit the kernels instead of compiling them.
-    warm_up(config.fitness.backend, task_for(config), Features(config.task.features))
+    warm_up(config.fitness.backend, task, features)
     try:
         steps = build(mapper, saved)
         rows = list(saved.rows) if saved else []

@@ -41,7 +41,7 @@ from dtcc.ir.nodes import Compare, Leaf, Output, Split, Tree, checked_leaf, chec
 from dtcc.ir.parse import parse
 from dtcc.ir.program import Signature
 
-__all__ = ["DirectMapper"]
+__all__ = ["LEAF", "PASS", "SPLIT", "DirectMapper"]
 
 _IF: Final = re.compile(r"\s*if\s+")
 _THEN: Final = re.compile(r"\s+then\s+")
@@ -199,6 +199,40 @@ class DirectMapper:
         cursor.at, cursor.wraps, cursor.used = at, wraps, used
         return _DEEP if deep else built[0]
 
+    def steps(self) -> tuple[dict[int, tuple[tuple[int, int, int, int], ...]], tuple[Output, ...]]:
+        """The tree rules as integers, for a walker compiled elsewhere (``dtcc.rl.native``).
+
+        Per tree rule, per alternative ``(kind, a, b, c)``: ``(PASS, rule, 0, 0)``,
+        ``(LEAF, output index, 0, 0)`` or ``(SPLIT, test rule, then rule, other rule)``;
+        and the distinct leaf outputs the indices name.
+        """
+        outputs: list[Output] = []
+        steps: dict[int, tuple[tuple[int, int, int, int], ...]] = {}
+        for rule, alternatives in self._kinds.items():
+            row = []
+            for kind, plan in alternatives:
+                if isinstance(plan, _Pass):
+                    row.append((kind, plan.rule, 0, 0))
+                elif isinstance(plan, _Leaf):
+                    if plan.output not in outputs:
+                        outputs.append(plan.output)
+                    row.append((kind, outputs.index(plan.output), 0, 0))
+                else:
+                    row.append((kind, plan.test, plan.then, plan.other))
+            steps[rule] = tuple(row)
+        return steps, tuple(outputs)
+
+    def test_picks(self, rule: int) -> tuple[tuple[int, ...], ...] | None:
+        """A flat test rule's choice counts per alternative (None: not flat, see ``_shape``)."""
+        reads = self._reads.get(rule)
+        return None if reads is None else reads[0]
+
+    def test(self, rule: int, k: int, picks: Sequence[int]) -> Compare | None:
+        """The test a flat test rule's alternative ``k`` spells with ``picks`` (cached)."""
+        shape = self._shapes[rule]
+        assert shape is not None
+        return self._lookup((rule, k, *picks), shape[k])[1]
+
     def _read_test(self, rule: int, cursor: Cursor, out: list[str]) -> Compare | object | None:
         """Derive a split's test: its Compare (None: it does not read; or ``_RAN_OUT``).
 
@@ -286,7 +320,9 @@ class DirectMapper:
 
 
 _TREE, _EMIT, _JOIN = 0, 1, 2
-_PASS, _LEAF, _SPLIT = 0, 1, 2
+PASS, LEAF, SPLIT = 0, 1, 2
+"""The step kinds of ``DirectMapper.steps`` (also what ``_derive`` compares)."""
+_PASS, _LEAF, _SPLIT = PASS, LEAF, SPLIT
 
 
 def _reads(shape: tuple[tuple[int | str, ...], ...],

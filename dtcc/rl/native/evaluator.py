@@ -38,6 +38,7 @@ from dtcc.rl.fitness import (
     summarise_test,
 )
 from dtcc.rl.native.envs import first_observations, push_cost, reset_states
+from dtcc.rl.native.genomap import FlatGenome
 from dtcc.rl.native.kernel import greedy_episodes, train_episodes
 from dtcc.rl.native.lower import lower
 from dtcc.rl.native.rng import branch_entropy, episode_stream
@@ -165,6 +166,17 @@ class NativeEvaluator:
         """Run the training episodes with Q-learning on; the gymnasium path's numbers."""
         n_actions, pushes, costs = self._decoding(table)
         *flat, forced = self._flat(tree, n_actions, -1)
+        return self._train(tuple(flat), forced, n_actions, pushes, costs, seed)
+
+    def train_flat(self, genome: FlatGenome, seed: int | np.random.SeedSequence,
+                   table: ActionTable | None = None) -> TrainResult:
+        """``train`` of a genotype mapped straight to arrays (``dtcc.rl.native.genomap``)."""
+        n_actions, pushes, costs = self._decoding(table)
+        return self._train(genome.arrays, genome.forced(n_actions, self._slots), n_actions,
+                           pushes, costs, seed)
+
+    def _train(self, flat: tuple[_Array, ...], forced: _Array, n_actions: int, pushes: _Array,
+               costs: _Array, seed: int | np.random.SeedSequence) -> TrainResult:
         q = np.empty((forced.size, n_actions))
         visits = np.zeros(q.shape, dtype=np.int64)
         returns = np.empty(self.n_episodes)

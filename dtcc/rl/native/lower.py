@@ -17,7 +17,7 @@ import numpy as np
 
 from dtcc.ir.nodes import BinOp, Call, Compare, Const, Expr, Leaf, Neg, Tree, Var
 
-__all__ = ["CMP_CODES", "OPCODES", "FlatTree", "lower"]
+__all__ = ["CMP_CODES", "OPCODES", "FlatTree", "lower", "lower_test"]
 
 OPCODES: Final = {"var": 0, "const": 1, "+": 2, "-": 3, "*": 4, "/": 5, "neg": 6, "abs": 7,
                   "min": 8, "max": 9}
@@ -132,6 +132,19 @@ def _row(test: Compare, assembler: _Assembler) -> tuple[list[int], float, int]:
     start = len(assembler.code)
     need = max(assembler.expr(test.left), assembler.expr(test.right) + 1)
     return [0, 0, cmp, start, len(assembler.code), 0, 0], 0.0, need
+
+
+def lower_test(test: Compare) -> tuple[list[int], float, int, list[tuple[int, int]],
+                                       list[float]]:
+    """One test as ``lower`` writes it into a tree whose code and constants start at 0.
+
+    The row's first five columns, its simple constant, its stack need, and its own code
+    and constants; a tree's arrays are these, test after test in pre-order, with code
+    positions, constant positions and ``const`` arguments shifted by what precedes.
+    """
+    assembler = _Assembler()
+    row, value, need = _row(test, assembler)
+    return row[:END + 1], value, need, assembler.code, assembler.consts
 
 
 def lower(tree: Tree) -> FlatTree:

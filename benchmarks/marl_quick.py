@@ -1,8 +1,9 @@
 """The quick Battlefield run as a user runs it, and a random blue team on the same seeds.
 
-``dtcc evolve examples/quick/battlefield.toml`` (one worker), then ``dtcc test --json`` on
-its best.team.json and ``dtcc test --baseline random --json`` on the same 100 seeds; the
-figures go to benchmarks/results/marl_quick.json (scratch copy unless --write).
+``dtcc evolve examples/quick/battlefield.toml`` (the config's 2 workers), then
+``dtcc test --json`` on its best.team.json and ``dtcc test --baseline random --json`` on
+the same 100 seeds; the figures go to benchmarks/results/marl_quick.json (scratch copy
+unless --write).
 """
 
 from __future__ import annotations

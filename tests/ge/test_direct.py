@@ -16,6 +16,7 @@ from dtcc.ir.parse import parse
 from dtcc.ir.program import Signature
 from dtcc.resources import grammar_path
 from dtcc.tasks import get_task
+from tests.ge.genotypes import random_and_mutated
 
 GRAMMARS = [
     ("cartpole_orthogonal.bnf", "CartPole-v1"),
@@ -40,22 +41,6 @@ def _reference(grammar: Grammar, signature: Signature, genotype: np.ndarray,
         return mapping.phenotype, None
 
 
-def _genotypes(grammar: Grammar, rng: np.random.Generator) -> list[np.ndarray]:
-    """Random genotypes of several lengths, sampled derivations and their point mutants.
-
-    Offspring share most tests with their parents: that is what the test caches see.
-    """
-    out = [rng.integers(0, 2**30, n) for n in (1, 8, 64, 300) for _ in range(15)]
-    for _ in range(20):
-        parent = np.array(grammar.sample_genotype(rng, 16) + [0] * 4)
-        out.append(parent)
-        for _ in range(3):
-            child = parent.copy()
-            child[rng.integers(child.size)] = rng.integers(0, 2**30)
-            out.append(child)
-    return out
-
-
 @pytest.mark.parametrize(("name", "env"), GRAMMARS)
 def test_same_text_and_tree_as_the_text_path(name: str, env: str) -> None:
     task = get_task(env)
@@ -65,7 +50,7 @@ def test_same_text_and_tree_as_the_text_path(name: str, env: str) -> None:
     assert direct is not None  # every shipped tree grammar has the thesis' shape
     rng = np.random.default_rng(11)
     built = 0
-    for genotype in _genotypes(grammar, rng):
+    for genotype in random_and_mutated(grammar, rng):
         for wraps in (0, 2):
             got = direct(genotype, wraps)
             reference = _reference(grammar, task.signature, genotype, wraps)

@@ -191,8 +191,8 @@ class NativeEvaluator:
         window = ran[-es.delta:] if es is not None and es.score == "window" else ran
         return TrainResult(
             fitness=statistics.fmean(window), returns=tuple(ran),
-            q=tuple(tuple(row) for row in q.tolist()),
-            visits=tuple(tuple(row) for row in visits.tolist()), steps=steps,
+            q=tuple(map(tuple, q.tolist())), visits=tuple(map(tuple, visits.tolist())),
+            steps=steps,
             stopped_early=stopped)
 
     def evaluate(self, tree: Tree, leaf_actions: Mapping[int, int] | None, episodes: int,

@@ -13,6 +13,7 @@ from dtcc.rl.fitness import fixed_actions
 from dtcc.rl.native.genomap import DEFER, FlatGenome, FlatMapper
 from dtcc.rl.native.lower import lower
 from dtcc.tasks import get_task
+from tests.ge.genotypes import random_and_mutated
 
 NATIVE_GRAMMARS = [
     ("cartpole_orthogonal.bnf", "CartPole-v1"),
@@ -33,16 +34,7 @@ def _mappers(name: str, env: str) -> tuple[Grammar, DirectMapper, int, bool]:
 
 
 def _genotypes(grammar: Grammar, rng: np.random.Generator) -> list[np.ndarray]:
-    """Random genotypes, sampled derivations and their point mutants (shared tests)."""
-    out = [rng.integers(0, 2**30, n) for n in (1, 8, 64, 300, 1024) for _ in range(20)]
-    for _ in range(30):
-        parent = np.array(grammar.sample_genotype(rng, 16) + [0] * 4)
-        out.append(parent)
-        for _ in range(3):
-            child = parent.copy()
-            child[rng.integers(child.size)] = rng.integers(0, 2**30)
-            out.append(child)
-    return out
+    return random_and_mutated(grammar, rng, (1, 8, 64, 300, 1024), 20, 30)
 
 
 def _same(flat: FlatGenome, direct_tree: object, n_actions: int, slots: bool) -> None:

@@ -58,4 +58,7 @@ def test_the_team_examples_load_with_table_6_3() -> None:
     single = load_team_config(examples / "battlefield_single.toml")
     assert single.team.mode == "single" and single.ge.n_p == 60
     quick = load_team_config(examples / "quick" / "battlefield.toml")
-    assert quick.run.workers == 1 and quick.test.episodes == 100
+    # The quick scale keeps Table 6.3's operators and long evaluations (IQL leaves only start
+    # to kill after ~100 episodes of one), on this machine's 2 cores.
+    assert quick.run.workers == 2 and quick.test.episodes == 100 and quick.team.episodes >= 100
+    assert (quick.ge.p_x, quick.ge.p_m, quick.ge.p_c, quick.ge.tournament) == (0.4, 0.8, 0.05, 3)

@@ -197,23 +197,21 @@ class Mapper:
         self.grammar, self.max_wraps = grammar, max_wraps
         self.direct = None if task is None else DirectMapper.of(grammar, task)
         self.flat: Any = None
+        self._defer: object = None
         if flat and self.direct is not None:
-            from dtcc.rl.native.genomap import FlatMapper  # imports numba: native runs only
+            from dtcc.rl.native.genomap import DEFER, FlatMapper  # numba: native runs only
 
-            self.flat = FlatMapper.of(self.direct, max_wraps)
+            self.flat, self._defer = FlatMapper.of(self.direct, max_wraps), DEFER
 
     def __call__(self, genotype: np.ndarray[Any, Any]) -> Mapped | None:
         """The phenotype, or None for a genotype that maps to nothing."""
         if self.flat is not None:
-            from dtcc.rl.native.genomap import DEFER, FlatGenome
-
             got = self.flat(genotype)
             if got is None:
                 return None
-            if isinstance(got, FlatGenome):
+            if got is not self._defer:  # the arrays: the text waits until asked for
                 kept = np.array(genotype)  # GE may reuse the array before the text is asked for
                 return Mapped(lambda: self._text(kept), None, got)
-            assert got is DEFER
         if self.direct is not None:
             built = self.direct(genotype, self.max_wraps)
             return None if built is None else Mapped(*built)

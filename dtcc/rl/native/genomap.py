@@ -216,10 +216,10 @@ class FlatMapper:
     """``DirectMapper``'s derivation straight to kernel arrays (see the module doc)."""
 
     def __init__(self, direct: DirectMapper, max_wraps: int, tables: tuple[_Array, ...],
-                 test_rules: dict[int, int], bases: list[tuple[int, int, int, tuple[int, ...]]],
+                 bases: list[tuple[int, int, int, tuple[int, ...]]],
                  outputs: tuple[Output, ...]) -> None:
         self.direct, self.max_wraps, self.outputs = direct, max_wraps, outputs
-        self._tables, self._test_rules, self._bases = tables, test_rules, bases
+        self._tables, self._bases = tables, bases
         self._starts = [b[0] for b in bases]
         self._tests = _Tests()
         self._buffers = self._allocate(1024)
@@ -234,11 +234,11 @@ class FlatMapper:
         n_rules = len(direct.grammar.rules)
         rules = np.zeros((n_rules, 2), dtype=np.int64)
         alts: list[tuple[int, int, int, int]] = []
-        test_rules: dict[int, int] = {}
+        test_rules: set[int] = set()
         for rule, row in steps.items():
             rules[rule] = (len(alts), len(row))
             alts += row
-            test_rules.update({a: 0 for kind, a, _, _ in row if kind not in (PASS, LEAF)})
+            test_rules.update(a for kind, a, _, _ in row if kind not in (PASS, LEAF))
         tests = np.zeros((max(test_rules, default=0) + 1, 2), dtype=np.int64)
         test_alts: list[tuple[int, int, int]] = []
         sizes: list[int] = []
@@ -259,7 +259,7 @@ class FlatMapper:
         tables = (rules, np.array(alts, dtype=np.int64).reshape(-1, 4), tests,
                   np.array(test_alts, dtype=np.int64).reshape(-1, 3),
                   np.array(sizes + [1], dtype=np.int64))
-        return FlatMapper(direct, max_wraps, tables, test_rules, bases, outputs)
+        return FlatMapper(direct, max_wraps, tables, bases, outputs)
 
     def _allocate(self, codons: int) -> tuple[_Array, ...]:
         reads = (self.max_wraps + 1) * codons + 2
@@ -297,13 +297,14 @@ class FlatMapper:
 
     def _ids(self, keys: _Array) -> _Array | None:
         """The test table rows of the splits' keys (None: a test the DSL does not read)."""
+        found = keys.tolist()
         get = self._tests.index.get
-        ids = [get(key, -1) for key in keys.tolist()]
+        ids = [get(key, -1) for key in found]
         if -1 in ids:
             if len(self._tests.index) > _TABLE_LIMIT:
                 self._tests = _Tests()
                 ids = [-1] * len(ids)
-            for i, key in enumerate(keys.tolist()):
+            for i, key in enumerate(found):
                 if ids[i] < 0:
                     found = self._resolve(key)
                     if found is None:

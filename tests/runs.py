@@ -12,6 +12,10 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+LONG_RUN = 100_000
+"""Generations of a run that a test signals: it must still be running when the signal lands
+(with the native kernels and compiled mapping, tens of tiny generations can end first)."""
+
 
 def tiny_cartpole(path: Path, out: Path, *, n_p: int = 4, generations: int = 1,
                   workers: int = 1, genotype_length: int = 100) -> Path:

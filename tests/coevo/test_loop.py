@@ -18,6 +18,7 @@ from dtcc.run import RunDir
 from dtcc.scoring import TEST_SPAWN_KEY, test_policy
 from dtcc.tasks import get_task
 from tests.runs import (
+    LONG_RUN,
     final_state,
     interrupt_after_first_checkpoint,
     killed_and_resumed,
@@ -140,13 +141,13 @@ def test_sigkill_then_resume_ends_identical(tmp_path: Path) -> None:
 
 @pytest.mark.e2e
 def test_ctrl_c_finishes_the_generation_and_exits_cleanly(tmp_path: Path) -> None:
-    config = _config(tmp_path, n_p=16, generations=60, out="int")
+    config = _config(tmp_path, n_p=16, generations=LONG_RUN, out="int")
     checkpoint = tmp_path / "int" / "checkpoint.json"
     status, err = interrupt_after_first_checkpoint(config, checkpoint)
     assert status == 130, err
     assert "--resume" in err and "Traceback" not in err
     data = json.loads(checkpoint.read_text())
-    assert 1 <= len(data["log"]) < 61
+    assert 1 <= len(data["log"]) < LONG_RUN + 1
     assert len(data["state"]["umda"]["history"]) == len(data["log"])
     assert main(["evolve", str(config), "--resume", "--generations", str(len(data["log"])),
                  "--quiet"]) == 0

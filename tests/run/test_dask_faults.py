@@ -19,7 +19,7 @@ from dtcc.cli import main
 from dtcc.config import load
 from dtcc.evolve import evolve
 from dtcc.run import RunDir
-from tests.runs import final_state, tiny_cartpole
+from tests.runs import LONG_RUN, final_state, tiny_cartpole
 
 pytestmark = pytest.mark.e2e
 
@@ -80,8 +80,8 @@ def _reference(tmp_path: Path, generations: int) -> Path:
 
 
 def test_sigkilled_run_leaves_no_dask_workers_and_resumes_exactly(tmp_path: Path) -> None:
-    config = tiny_cartpole(tmp_path / "c.toml", tmp_path / "run", n_p=16, generations=60,
-                           workers=2)
+    config = tiny_cartpole(tmp_path / "c.toml", tmp_path / "run", n_p=16,
+                           generations=LONG_RUN, workers=2)
     proc = _evolve(str(config), "--scheduler", "local")
     _logged(tmp_path / "run" / "checkpoint.json", proc)
     workers = _descendants(proc.pid)
@@ -123,7 +123,7 @@ def _cluster(tmp_path: Path) -> Iterator[tuple[str, subprocess.Popen[bytes]]]:
 
 
 def test_lost_scheduler_is_one_line_and_resume_ends_as_uninterrupted(tmp_path: Path) -> None:
-    config = tiny_cartpole(tmp_path / "c.toml", tmp_path / "run", n_p=16, generations=60)
+    config = tiny_cartpole(tmp_path / "c.toml", tmp_path / "run", n_p=16, generations=LONG_RUN)
     checkpoint = tmp_path / "run" / "checkpoint.json"
     with _cluster(tmp_path) as (address, scheduler):
         proc = _evolve(str(config), "--scheduler", address)
@@ -136,7 +136,7 @@ def test_lost_scheduler_is_one_line_and_resume_ends_as_uninterrupted(tmp_path: P
                                                    "scheduler"), err
     assert "--resume" in lines[0]
     done = len(json.loads(checkpoint.read_text())["log"])
-    assert 2 <= done < 61
+    assert 2 <= done < LONG_RUN + 1
     assert main(["evolve", str(config), "--resume", "--generations", str(done + 1),
                  "--quiet"]) == 0  # locally, without --scheduler
     assert final_state(tmp_path / "run") == final_state(_reference(tmp_path, done + 1))
@@ -146,7 +146,7 @@ def test_lost_scheduler_is_one_line_and_resume_ends_as_uninterrupted(tmp_path: P
 def test_ctrl_c_to_the_terminal_finishes_the_generation_and_closes_the_cluster(
         tmp_path: Path) -> None:
     # A terminal's Ctrl-C reaches every process of its group, the workers included.
-    config = tiny_cartpole(tmp_path / "c.toml", tmp_path / "run", n_p=16, generations=100_000,
+    config = tiny_cartpole(tmp_path / "c.toml", tmp_path / "run", n_p=16, generations=LONG_RUN,
                            workers=2)
     proc = subprocess.Popen([sys.executable, "-m", "dtcc.cli", "evolve", str(config),
                              "--scheduler", "local"], stdout=subprocess.DEVNULL,

@@ -8,6 +8,7 @@ import pytest
 from dtcc.cli import main
 from dtcc.config import load
 from tests.runs import (
+    LONG_RUN,
     final_state,
     interrupt_after_first_checkpoint,
     killed_and_resumed,
@@ -82,13 +83,13 @@ def test_sigkill_then_resume_ends_identical(tmp_path: Path) -> None:
 
 @pytest.mark.e2e
 def test_ctrl_c_finishes_the_generation_and_exits_cleanly(tmp_path: Path) -> None:
-    config = _config(tmp_path, n_p=16, generations=50, out="int")
+    config = _config(tmp_path, n_p=16, generations=LONG_RUN, out="int")
     checkpoint = tmp_path / "int" / "checkpoint.json"
     status, err = interrupt_after_first_checkpoint(config, checkpoint)
     assert status == 130, err
     assert "--resume" in err and "Traceback" not in err
     data = json.loads(checkpoint.read_text())
-    assert 1 <= len(data["log"]) < 51
+    assert 1 <= len(data["log"]) < LONG_RUN + 1
     assert main(["evolve", str(config), "--resume", "--generations", str(len(data["log"])),
                  "--quiet"]) == 0
     assert (tmp_path / "int" / "best.policy.json").exists()

@@ -13,7 +13,7 @@ import pytest
 
 from dtcc.errors import DtccError
 from dtcc.run import RunDir
-from tests.runs import tiny_cartpole
+from tests.runs import LONG_RUN, tiny_cartpole
 
 
 def _config(tmp_path: Path, out: Path, generations: int = 1, n_p: int = 4,
@@ -51,7 +51,7 @@ def _wait_for(path: Path, proc: subprocess.Popen[str]) -> None:
 
 def test_a_second_run_on_the_same_directory_fails_naming_the_first(tmp_path: Path) -> None:
     out = tmp_path / "run"
-    first = _start(_config(tmp_path, out, generations=100_000, n_p=16))  # killed below
+    first = _start(_config(tmp_path, out, generations=LONG_RUN, n_p=16))  # killed below
     try:
         _wait_for(out / "checkpoint.json", first)
         second = _dtcc("evolve", str(_config(tmp_path, tmp_path / "run", generations=1)),
@@ -121,7 +121,7 @@ def _alive(pid: int) -> bool:
 @pytest.mark.skipif(not Path("/proc/self/task").exists(), reason="needs Linux /proc")
 def test_workers_exit_when_their_parent_is_killed(tmp_path: Path) -> None:
     out = tmp_path / "run"
-    proc = _start(_config(tmp_path, out, generations=100_000, n_p=32, workers=2))
+    proc = _start(_config(tmp_path, out, generations=LONG_RUN, n_p=32, workers=2))
     _wait_for(out / "checkpoint.json", proc)
     workers = _children(proc.pid)
     assert workers, "no worker processes were started"

@@ -33,6 +33,7 @@ from dtcc.rl import (
     resolve_backend,
     warm_up,
 )
+from dtcc.rl.episodes import Seed
 from dtcc.run import Generations, Reporter, RunDir, RunOutcome, Saved, drive, make_executor
 from dtcc.run.rundir import rows_from_lists
 from dtcc.tasks import TaskSpec
@@ -60,13 +61,13 @@ class Job:
     """
 
     phenotype: str | None
-    seed: np.random.SeedSequence
+    seed: Seed
     table: ActionTable | None = None
     tree: Tree | None = None
     flat: FlatGenome | None = None
 
     @staticmethod
-    def of(mapped: Mapped | None, seed: np.random.SeedSequence,
+    def of(mapped: Mapped | None, seed: Seed,
            table: ActionTable | None = None) -> Job:
         """The job evaluating a mapped genotype (None: an invalid one)."""
         if mapped is None:

@@ -37,6 +37,7 @@ from dtcc.episodic import (
 from dtcc.errors import ConfigError
 from dtcc.ge import GrammaticalEvolution
 from dtcc.grammar import Grammar
+from dtcc.rl.episodes import SeedKey
 from dtcc.run import Reporter, RunDir, RunOutcome, Saved, map_jobs
 from dtcc.workspace import task_for
 
@@ -69,7 +70,7 @@ class DiscreteGenerations:
         rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(_GE, index)))
         genotypes = self.ge.pending() if self.ge.awaiting_fitness else self.ge.ask(rng)
         mapped = [self.mapper(g) for g in genotypes]
-        jobs = [Job.of(m, np.random.SeedSequence(seed, spawn_key=(_INDIVIDUAL, index, i)))
+        jobs = [Job.of(m, SeedKey(seed, (_INDIVIDUAL, index, i)))
                 for i, m in enumerate(mapped)]
         results: list[Evaluation] = map_jobs(executor, jobs, on_result=on_result)
         self.ge.tell([r.fitness for r in results])

@@ -1,4 +1,9 @@
-"""PNG figures of a run, drawn with matplotlib's non-interactive backend."""
+"""PNG figures of a run, drawn with matplotlib's Agg canvas.
+
+Figures are ``matplotlib.figure.Figure`` objects made by ``new_figure``, never pyplot's:
+pyplot's import (a tenth of a second here) and its global registry of open figures buy
+nothing for a file written once.
+"""
 
 from __future__ import annotations
 
@@ -10,8 +15,8 @@ from typing import Any
 
 from dtcc.artifacts import write_bytes
 
-__all__ = ["actions_plot", "fitness_plot", "generation_axes", "save_figure",
-           "save_generation_figure"]
+__all__ = ["actions_plot", "colour_map", "fitness_plot", "generation_axes", "new_figure",
+           "png_bytes", "save_figure", "save_generation_figure"]
 
 
 def fitness_plot(
@@ -33,12 +38,24 @@ def fitness_plot(
 
 def generation_axes() -> tuple[Any, Any]:
     """A figure and axes for curves over generations, the size every run kind's figure has."""
-    import matplotlib
+    return new_figure((7, 4), 110)
 
-    matplotlib.use("Agg")
-    from matplotlib import pyplot as plt
 
-    return plt.subplots(figsize=(7, 4), dpi=110)
+def new_figure(size: tuple[float, float], dpi: int, *grid: int, **layout: Any
+               ) -> tuple[Any, Any]:
+    """A figure of ``size`` inches and its axes: ``Figure.subplots(*grid, **layout)``."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=size, dpi=dpi)
+    return fig, fig.subplots(*grid, **layout)
+
+
+def colour_map(name: str, n: int | None = None) -> Any:
+    """Matplotlib's registered colour map ``name``, resampled to ``n`` colours if given."""
+    from matplotlib import colormaps
+
+    found = colormaps[name]
+    return found if n is None else found.resampled(n)
 
 
 def save_generation_figure(fig: Any, ax: Any, path: str | os.PathLike[str], title: str,
@@ -59,14 +76,14 @@ def save_generation_figure(fig: Any, ax: Any, path: str | os.PathLike[str], titl
 
 def save_figure(fig: Any, path: str | os.PathLike[str]) -> Path:
     """Write the figure as PNG by the rules of every artefact (``write_bytes``)."""
-    from matplotlib import pyplot as plt
+    return write_bytes(path, png_bytes(fig))
 
+
+def png_bytes(fig: Any) -> bytes:
+    """The figure rendered as PNG by the Agg canvas."""
     buffer = io.BytesIO()
-    try:
-        fig.savefig(buffer, format="png")
-    finally:
-        plt.close(fig)
-    return write_bytes(path, buffer.getvalue())
+    fig.savefig(buffer, format="png")
+    return buffer.getvalue()
 
 
 def actions_plot(
@@ -89,16 +106,11 @@ def actions_plot(
         bounds: ``(low, high)`` per component, drawn as the panel's limits.
         units: Unit per component for the axis labels ("" for none).
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from matplotlib import pyplot as plt
-
     n_slots = len(means[0]) if means else 0
-    fig, axes = plt.subplots(len(components), 1, figsize=(7, 3 * len(components)), dpi=110,
-                             squeeze=False, sharex=True)
+    fig, axes = new_figure((7, 3 * len(components)), 110, len(components), 1, squeeze=False,
+                           sharex=True)
     generations = list(range(len(means)))
-    colours = plt.get_cmap("tab10")
+    colours = colour_map("tab10")
     for j, (ax, name) in enumerate(zip(axes[:, 0], components, strict=True)):
         for k in range(n_slots):
             mean = [g[k][j] for g in means]

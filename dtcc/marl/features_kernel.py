@@ -14,7 +14,8 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from numba import njit
+
+from dtcc.jit import njit
 
 __all__ = ["features_into"]
 

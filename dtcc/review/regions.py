@@ -18,7 +18,7 @@ from dtcc.emit import resolve
 from dtcc.errors import DtccError
 from dtcc.ir.execute import act
 from dtcc.ir.walk import expr_vars, splits
-from dtcc.plots import save_figure
+from dtcc.plots import colour_map, new_figure, save_figure
 from dtcc.policy import Policy
 from dtcc.review.subject import subject
 
@@ -59,10 +59,6 @@ def used_inputs(policy: Policy) -> list[int]:
 def regions_plot(path: str | os.PathLike[str], policy: Policy, chosen: Sequence[int],
                  states: Sequence[Sequence[float]], title: str) -> Path:
     """Write the decision-region PNG of ``policy`` over the ``chosen`` raw inputs."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from matplotlib import pyplot as plt
     from matplotlib.patches import Rectangle
 
     program = resolve(policy)
@@ -72,8 +68,8 @@ def regions_plot(path: str | os.PathLike[str], policy: Policy, chosen: Sequence[
     xs = np.linspace(*axes[0], _GRID)
     ys = np.linspace(*axes[1], _GRID) if len(chosen) == 2 else np.array([0.0])
     codes, labels = _answers(program, base, chosen, xs, ys)
-    fig, ax = plt.subplots(figsize=(6.4, 4.6 if len(chosen) == 2 else 2.4), dpi=110)
-    cmap = plt.get_cmap("tab10", max(len(labels), 1))
+    fig, ax = new_figure((6.4, 4.6 if len(chosen) == 2 else 2.4), 110)
+    cmap = colour_map("tab10", max(len(labels), 1))
     extent = (xs[0], xs[-1], ys[0], ys[-1]) if len(chosen) == 2 else (xs[0], xs[-1], 0, 1)
     ax.imshow(codes, origin="lower", aspect="auto", extent=extent, cmap=cmap,
               vmin=-0.5, vmax=len(labels) - 0.5, alpha=0.55, interpolation="nearest")

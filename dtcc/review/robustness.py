@@ -18,7 +18,7 @@ from typing import Any
 
 from dtcc.emit import resolve
 from dtcc.ir.execute import act
-from dtcc.plots import save_figure
+from dtcc.plots import new_figure, save_figure
 from dtcc.policy import Policy
 from dtcc.scoring import test_policy
 from dtcc.tasks import TaskSpec
@@ -118,12 +118,7 @@ def _distance(policy: Policy, task: TaskSpec, seed: int) -> tuple[float, ...]:
 def noise_plot(path: str | os.PathLike[str], points: Sequence[NoisePoint], title: str,
                threshold: float | None) -> Path:
     """Test score ± std against σ (the thesis' Figure 3.13), written atomically."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from matplotlib import pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6, 3.6), dpi=110)
+    fig, ax = new_figure((6, 3.6), 110)
     sigmas = [p.sigma for p in points]
     means = [p.mean for p in points]
     ax.errorbar(sigmas, means, yerr=[p.std for p in points], marker="o", capsize=3)
@@ -140,13 +135,7 @@ def noise_plot(path: str | os.PathLike[str], points: Sequence[NoisePoint], title
 
 def horizon_plot(path: str | os.PathLike[str], result: Horizon, title: str) -> Path:
     """Returns as a box plot (Figure 3.11) and the distance from 0 per step (Figure 3.12)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from matplotlib import pyplot as plt
-
-    fig, (left, right) = plt.subplots(1, 2, figsize=(9, 3.6), dpi=110,
-                                      gridspec_kw={"width_ratios": [1, 3]})
+    fig, (left, right) = new_figure((9, 3.6), 110, 1, 2, gridspec_kw={"width_ratios": [1, 3]})
     left.boxplot(list(result.returns))
     left.set_ylabel(f"return over {result.steps} steps")
     left.set_xticks([])

@@ -12,11 +12,10 @@ import importlib.util
 from collections.abc import Mapping
 from typing import Final, Literal, Protocol
 
-import numpy as np
-
 from dtcc.errors import ConfigError
 from dtcc.ir.nodes import Tree
 from dtcc.ir.program import Features
+from dtcc.rl.episodes import Seed
 from dtcc.rl.fitness import (
     ActionTable,
     EarlyStopping,
@@ -38,13 +37,13 @@ BACKENDS: Final = ("auto", "native", "gymnasium")
 class EpisodeEvaluator(Protocol):
     """What both backends' evaluators offer (``Evaluator`` and ``NativeEvaluator``)."""
 
-    def train(self, tree: Tree, seed: int | np.random.SeedSequence,
+    def train(self, tree: Tree, seed: Seed,
               table: ActionTable | None = None) -> TrainResult:
         """Algorithm 3's training episodes of a tree (Q-learning on)."""
         ...
 
     def evaluate(self, tree: Tree, leaf_actions: Mapping[int, int] | None, episodes: int,
-                 seed: int | np.random.SeedSequence, noise_sigma: float = 0.0,
+                 seed: Seed, noise_sigma: float = 0.0,
                  table: ActionTable | None = None) -> TestResult:
         """Greedy test episodes (learning off), counting leaf visits."""
         ...
@@ -106,7 +105,7 @@ def warm_up(backend: str, task: TaskSpec, features: Features | None) -> float:
 
 
 def train(tree: Tree, task: TaskSpec, qparams: QParams, n_episodes: int,
-          seeds: int | np.random.SeedSequence, early_stopping: EarlyStopping | None = None,
+          seeds: Seed, early_stopping: EarlyStopping | None = None,
           *, features: Features | None = None, table: ActionTable | None = None,
           backend: str = "auto") -> TrainResult:
     """Train a tree's leaves by Q-learning for ``n_episodes`` (Algorithm 3).
@@ -131,7 +130,7 @@ def train(tree: Tree, task: TaskSpec, qparams: QParams, n_episodes: int,
 
 
 def evaluate_greedy(tree: Tree, leaf_actions: Mapping[int, int] | None, task: TaskSpec,
-                    episodes: int, seed: int | np.random.SeedSequence,
+                    episodes: int, seed: Seed,
                     noise_sigma: float = 0.0, *, features: Features | None = None,
                     table: ActionTable | None = None, backend: str = "auto") -> TestResult:
     """Test a tree greedily, learning off, on episodes disjoint from any training episode.

@@ -14,15 +14,15 @@ disjoint by construction, whatever the root seed.
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any, Final, Literal
 
 import numpy as np
 
 from dtcc.rl.qlearning import LeafTables, QParams, UniformStream
 
-__all__ = ["BRANCHES", "EnvStep", "episode_seeds", "generator", "greedy_episode",
-           "learning_episode",
-           "seed_sequence"]
+__all__ = ["BRANCHES", "EnvStep", "Seed", "SeedKey", "episode_seeds", "generator",
+           "greedy_episode", "learning_episode", "seed_sequence"]
 
 EnvStep = Callable[[int], tuple[Any, Any, Any, Any, Any]]
 TreeFn = Callable[[tuple[float, ...]], int]
@@ -30,18 +30,41 @@ BRANCHES: Final = {"train": 0, "test": 1, "q": 2, "noise": 3}
 _TOP_BIT: Final = 1 << 63
 
 
-def seed_sequence(seed: int | np.random.SeedSequence) -> np.random.SeedSequence:
-    """The root sequence of a seed (an int, or a sequence spawned by the search)."""
+@dataclass(frozen=True, slots=True)
+class SeedKey:
+    """``SeedSequence(entropy, spawn_key=spawn_key)``, named but not built.
+
+    numpy mixes a sequence's pool when it is made (about 10 µs), and an individual's root
+    sequence is only ever read for these two fields: every branch below is derived from
+    them. So the search names each individual's seed this way, which costs a tenth of that.
+    """
+
+    entropy: int
+    spawn_key: tuple[int, ...]
+
+    def sequence(self) -> np.random.SeedSequence:
+        """The ``SeedSequence`` this key names."""
+        return np.random.SeedSequence(self.entropy, spawn_key=self.spawn_key)
+
+
+Seed = int | np.random.SeedSequence | SeedKey
+"""A root seed: an int, a sequence spawned by the search, or a ``SeedKey``."""
+
+
+def seed_sequence(seed: Seed) -> np.random.SeedSequence:
+    """The root sequence of a seed."""
+    if isinstance(seed, SeedKey):
+        return seed.sequence()
     return seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
 
 
-def _branch(seed: int | np.random.SeedSequence, name: str) -> np.random.SeedSequence:
+def _branch(seed: Seed, name: str) -> np.random.SeedSequence:
     # Built from entropy + spawn key rather than .spawn(), which would mutate the parent.
-    root = seed_sequence(seed)
+    root = seed if isinstance(seed, SeedKey) else seed_sequence(seed)
     return np.random.SeedSequence(root.entropy, spawn_key=(*root.spawn_key, BRANCHES[name]))
 
 
-def episode_seeds(seed: int | np.random.SeedSequence, n: int,
+def episode_seeds(seed: Seed, n: int,
                   stream: Literal["train", "test"]) -> list[int]:
     """``n`` environment reset seeds of one stream; train and test never share a seed."""
     words = _branch(seed, stream).generate_state(n, dtype=np.uint64).tolist()
@@ -49,7 +72,7 @@ def episode_seeds(seed: int | np.random.SeedSequence, n: int,
     return [(w >> 1) | top for w in words]
 
 
-def generator(seed: int | np.random.SeedSequence, stream: Literal["q", "noise"]
+def generator(seed: Seed, stream: Literal["q", "noise"]
               ) -> np.random.Generator:
     """The Generator of the Q-learning (initial values, ε decisions) or of input noise."""
     return np.random.Generator(np.random.PCG64(_branch(seed, stream)))

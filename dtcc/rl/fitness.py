@@ -28,6 +28,7 @@ from dtcc.ir.program import Features
 from dtcc.ir.walk import leaves
 from dtcc.rl.closure import compile_tree
 from dtcc.rl.episodes import (
+    Seed,
     TreeFn,
     episode_seeds,
     generator,
@@ -215,12 +216,12 @@ class Evaluator:
         stage = self._stage
         return lambda obs: policy(stage(obs))
 
-    def fitness(self, tree: Tree | None, seed: int | np.random.SeedSequence,
+    def fitness(self, tree: Tree | None, seed: Seed,
                 table: ActionTable | None = None) -> float:
         """Algorithm 3's score of a tree, or ``INVALID_FITNESS`` if the genotype gave none."""
         return INVALID_FITNESS if tree is None else self.train(tree, seed, table).fitness
 
-    def train(self, tree: Tree, seed: int | np.random.SeedSequence,
+    def train(self, tree: Tree, seed: Seed,
               table: ActionTable | None = None) -> TrainResult:
         """Run the training episodes with Q-learning on; see ``train``."""
         params, es = self.qparams, self.early_stopping
@@ -254,7 +255,7 @@ class Evaluator:
         )
 
     def evaluate(self, tree: Tree, leaf_actions: Mapping[int, int] | None, episodes: int,
-                 seed: int | np.random.SeedSequence, noise_sigma: float = 0.0,
+                 seed: Seed, noise_sigma: float = 0.0,
                  table: ActionTable | None = None) -> TestResult:
         """Greedy test episodes; see ``evaluate_greedy``."""
         if episodes < 1 or not noise_sigma >= 0.0:

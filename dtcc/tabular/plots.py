@@ -5,20 +5,10 @@ from __future__ import annotations
 import os
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
 
-from dtcc.plots import save_figure
+from dtcc.plots import new_figure, save_figure
 
 __all__ = ["leaf_histograms", "pareto_plot"]
-
-
-def _pyplot() -> Any:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from matplotlib import pyplot as plt
-
-    return plt
 
 
 def pareto_plot(path: str | os.PathLike[str], axes: tuple[str, str],
@@ -26,8 +16,7 @@ def pareto_plot(path: str | os.PathLike[str], axes: tuple[str, str],
                 front: Sequence[tuple[float, float]], chosen: tuple[float, float],
                 title: str) -> Path:
     """Final population (grey), its first front (blue) and the chosen tree (red star)."""
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(6, 4.5), dpi=110)
+    fig, ax = new_figure((6, 4.5), 110)
     if population:
         ax.scatter(*zip(*population, strict=True), s=10, color="0.7", label="population")
     if front:
@@ -48,12 +37,10 @@ def pareto_plot(path: str | os.PathLike[str], axes: tuple[str, str],
 def leaf_histograms(path: str | os.PathLike[str], classes: Sequence[str],
                     counts: Sequence[tuple[str, Sequence[int]]], title: str) -> Path:
     """One bar chart of training class counts per leaf (thesis Figures 7.9–7.15)."""
-    plt = _pyplot()
     n = max(len(counts), 1)
     cols = min(n, 4)
     rows = (n + cols - 1) // cols
-    fig, axes = plt.subplots(rows, cols, figsize=(3 * cols, 2.4 * rows), dpi=100,
-                             squeeze=False)
+    fig, axes = new_figure((3 * cols, 2.4 * rows), 100, rows, cols, squeeze=False)
     for i, ax in enumerate(axes.flat):
         if i >= len(counts):
             ax.axis("off")

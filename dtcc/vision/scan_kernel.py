@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from numba import njit
+from dtcc.jit import njit
 
 __all__ = ["scan"]
 

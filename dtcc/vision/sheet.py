@@ -11,7 +11,6 @@ without defining it, so the sheet does not invent one: M is the tree's.
 from __future__ import annotations
 
 import base64
-import io
 from typing import Any
 
 import numpy as np
@@ -20,6 +19,7 @@ from dtcc.emit.names import one_line
 from dtcc.ir.nodes import Action, Leaf, Split, Tree
 from dtcc.ir.text import compare_to_text
 from dtcc.metrics import complexity
+from dtcc.plots import new_figure, png_bytes
 from dtcc.policy import Policy
 from dtcc.vision.pipeline import pipeline_parts
 from dtcc.vision.stage import FRAME_COLS, FRAME_ROWS, KERNEL, SCALE, VisionStage, source_index
@@ -31,28 +31,14 @@ _COLOURS = ("tab:red", "tab:cyan", "yellow", "magenta", "lime", "white", "orange
 
 
 def _png(fig: Any) -> str:
-    from matplotlib import pyplot as plt
-
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png")
-    plt.close(fig)
-    return "data:image/png;base64," + base64.b64encode(buffer.getvalue()).decode("ascii")
-
-
-def _plt() -> Any:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from matplotlib import pyplot as plt
-
-    return plt
+    return "data:image/png;base64," + base64.b64encode(png_bytes(fig)).decode("ascii")
 
 
 def kernel_image(stage: VisionStage, k: int) -> str:
     """Kernel ``k``'s weights as an RGB image (min-max scaled), a data URI."""
     w = stage.kernels[k].astype(np.float64) / SCALE
     span = float(w.max() - w.min()) or 1.0
-    fig, ax = _plt().subplots(figsize=(1.6, 1.6), dpi=80)
+    fig, ax = new_figure((1.6, 1.6), 80)
     ax.imshow((w - w.min()) / span, interpolation="nearest")
     ax.set_xticks([])
     ax.set_yticks([])
@@ -81,7 +67,7 @@ def _marked(stage: VisionStage, frame: Any, coords: tuple[int, ...]) -> str:
     """The frame with each kernel's window centre marked, a data URI."""
     rows = [r + stage.crop_top for r in source_index(stage.size, FRAME_ROWS - stage.crop_top)]
     cols = source_index(stage.size, FRAME_COLS)
-    fig, ax = _plt().subplots(figsize=(3.2, 4.2), dpi=90)
+    fig, ax = new_figure((3.2, 4.2), 90)
     ax.imshow(frame)
     half = KERNEL // 2
     for k in range(stage.k):

@@ -20,10 +20,11 @@ from typing import Any
 
 import numpy as np
 from llvmlite import ir
-from numba import njit, types
+from numba import types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
+from dtcc.jit import njit
 from dtcc.rl.native.rng import next_double, seed_integer
 from dtcc.rl.native.tasks import ACROBOT, CARTPOLE, MOUNTAINCAR, N_OBS
 

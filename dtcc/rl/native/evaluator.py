@@ -26,7 +26,7 @@ from dtcc.ir.leaves import resolve_leaves
 from dtcc.ir.nodes import Leaf, Learned, Tree
 from dtcc.ir.program import Features
 from dtcc.ir.walk import leaves
-from dtcc.rl.episodes import BRANCHES
+from dtcc.rl.episodes import BRANCHES, Seed
 from dtcc.rl.fitness import (
     INVALID_FITNESS,
     ActionTable,
@@ -41,7 +41,7 @@ from dtcc.rl.native.envs import first_observations, push_cost, reset_states
 from dtcc.rl.native.genomap import FlatGenome
 from dtcc.rl.native.kernel import greedy_episodes, train_episodes
 from dtcc.rl.native.lower import lower
-from dtcc.rl.native.rng import branch_entropy, episode_stream
+from dtcc.rl.native.rng import branch_entropies, branch_entropy, episode_stream
 from dtcc.rl.native.tasks import ACROBOT, ENV_CODES, N_OBS, native_code
 from dtcc.rl.qlearning import QParams
 from dtcc.tasks import TaskSpec, get_task, program_inputs
@@ -49,6 +49,7 @@ from dtcc.tasks import TaskSpec, get_task, program_inputs
 __all__ = ["NativeEvaluator", "warm_up"]
 
 _CACHE_SIZE: Final = 4096
+_TRAIN_Q: Final = (BRANCHES["train"], BRANCHES["q"])
 _Array = np.ndarray[Any, Any]
 
 
@@ -146,7 +147,7 @@ class NativeEvaluator:
         seeds = episode_stream(entropy, n, np.uint64(top))
         return first_observations(self.env_code, reset_states(self.env_code, seeds))
 
-    def fitness(self, tree: Tree | None, seed: int | np.random.SeedSequence,
+    def fitness(self, tree: Tree | None, seed: Seed,
                 table: ActionTable | None = None) -> float:
         """Algorithm 3's score of a tree, or ``INVALID_FITNESS`` if the genotype gave none."""
         return INVALID_FITNESS if tree is None else self.train(tree, seed, table).fitness
@@ -161,14 +162,14 @@ class NativeEvaluator:
                   0.0 if auto else float(p.learning_rate), p.discount]
         return np.array(ints, dtype=np.int64), np.array(floats, dtype=np.float64)
 
-    def train(self, tree: Tree, seed: int | np.random.SeedSequence,
+    def train(self, tree: Tree, seed: Seed,
               table: ActionTable | None = None) -> TrainResult:
         """Run the training episodes with Q-learning on; the gymnasium path's numbers."""
         n_actions, pushes, costs = self._decoding(table)
         *flat, forced = self._flat(tree, n_actions, -1)
         return self._train(tuple(flat), forced, n_actions, pushes, costs, seed)
 
-    def train_flat(self, genome: FlatGenome, seed: int | np.random.SeedSequence,
+    def train_flat(self, genome: FlatGenome, seed: Seed,
                    table: ActionTable | None = None) -> TrainResult:
         """``train`` of a genotype mapped straight to arrays (``dtcc.rl.native.genomap``)."""
         n_actions, pushes, costs = self._decoding(table)
@@ -176,15 +177,15 @@ class NativeEvaluator:
                            pushes, costs, seed)
 
     def _train(self, flat: tuple[_Array, ...], forced: _Array, n_actions: int, pushes: _Array,
-               costs: _Array, seed: int | np.random.SeedSequence) -> TrainResult:
+               costs: _Array, seed: Seed) -> TrainResult:
         q = np.empty((forced.size, n_actions))
         visits = np.zeros(q.shape, dtype=np.int64)
         returns = np.empty(self.n_episodes)
-        train_entropy = branch_entropy(seed, BRANCHES["train"])
+        train_entropy, q_entropy = branch_entropies(seed, _TRAIN_Q)
         first = self._first_obs(train_entropy, self.n_episodes, 0)
         done, steps, stopped = train_episodes(
             self.env_code, self.max_steps, self.n_episodes, train_entropy,
-            branch_entropy(seed, BRANCHES["q"]), first, *flat, *self._scaling,
+            q_entropy, first, *flat, *self._scaling,
             q, visits, forced, *self._params, pushes, costs, returns)
         ran = returns[:done].tolist()
         es = self.early_stopping
@@ -196,7 +197,7 @@ class NativeEvaluator:
             stopped_early=stopped)
 
     def evaluate(self, tree: Tree, leaf_actions: Mapping[int, int] | None, episodes: int,
-                 seed: int | np.random.SeedSequence, noise_sigma: float = 0.0,
+                 seed: Seed, noise_sigma: float = 0.0,
                  table: ActionTable | None = None) -> TestResult:
         """Greedy test episodes, learning off (noisy ones on the gymnasium path)."""
         if episodes < 1 or not noise_sigma >= 0.0:

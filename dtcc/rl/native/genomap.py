@@ -24,11 +24,11 @@ from dataclasses import dataclass
 from typing import Any, Final
 
 import numpy as np
-from numba import njit
 
 from dtcc.ge.direct import LEAF, PASS, DirectMapper
 from dtcc.ir.limits import MAX_SPLIT_DEPTH
 from dtcc.ir.nodes import Leaf, Learned, Output
+from dtcc.jit import njit
 from dtcc.rl.fitness import fixed_actions
 from dtcc.rl.native.lower import LINEAR, OPCODES, lower_test
 

@@ -16,8 +16,8 @@ import math
 from typing import Any
 
 import numpy as np
-from numba import njit
 
+from dtcc.jit import njit
 from dtcc.rl.native.envs import reset_state, step
 from dtcc.rl.native.rng import next_double, seed_pcg64, stream_seeds
 

@@ -19,11 +19,13 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from numba import njit
 
-__all__ = ["branch_entropy", "entropy_words", "episode_stream", "next_double", "pcg64_words",
-           "seed_integer",
-           "seed_pcg64", "seed_state", "seeded_pcg64", "stream_seeds"]
+from dtcc.jit import njit
+from dtcc.rl.episodes import Seed, SeedKey
+
+__all__ = ["branch_entropies", "branch_entropy", "entropy_words", "episode_stream",
+           "next_double", "pcg64_words", "seed_integer", "seed_pcg64", "seed_state",
+           "seeded_pcg64", "stream_seeds"]
 
 _M32 = np.uint64(0xFFFFFFFF)
 _INIT_A = np.uint64(0x43B0D7E5)
@@ -197,21 +199,26 @@ def episode_stream(entropy: Any, n: int, top: Any) -> Any:
     return out
 
 
-def branch_entropy(seed: int | np.random.SeedSequence, branch: int) -> np.ndarray[Any, Any]:
+def branch_entropy(seed: Seed, branch: int) -> np.ndarray[Any, Any]:
     """The assembled entropy words of ``dtcc.rl.episodes``' branch ``branch`` of a seed.
 
     numpy pads the run entropy to the pool size when a spawn key follows, then appends the
     spawn key's words; a branch is the root's spawn key plus one element.
     """
-    if isinstance(seed, np.random.SeedSequence):  # building one costs ~50 µs: read it
+    return branch_entropies(seed, (branch,))[0]
+
+
+def branch_entropies(seed: Seed, branches: tuple[int, ...]) -> list[np.ndarray[Any, Any]]:
+    """``branch_entropy`` of several branches of one seed, its own words read once."""
+    if isinstance(seed, (np.random.SeedSequence, SeedKey)):  # a sequence is not rebuilt
         entropy, spawn_key = seed.entropy, tuple(seed.spawn_key)
     else:
         entropy, spawn_key = int(seed), ()
     values = [entropy] if isinstance(entropy, int) else list(entropy or ())
     words = [w for v in values for w in entropy_words(int(v))]
     words += [0] * (_POOL - len(words))
-    words += [w for v in (*spawn_key, branch) for w in entropy_words(int(v))]
-    return np.array(words, dtype=np.uint64)
+    words += [w for v in spawn_key for w in entropy_words(int(v))]
+    return [np.array(words + entropy_words(b), dtype=np.uint64) for b in branches]
 
 
 def entropy_words(value: int) -> list[int]:

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 from numba import njit
 
-from dtcc.rl.episodes import BRANCHES, episode_seeds, generator
+from dtcc.rl.episodes import BRANCHES, Seed, SeedKey, episode_seeds, generator
 from dtcc.rl.native.rng import (
+    branch_entropies,
     branch_entropy,
     episode_stream,
     next_double,
@@ -44,14 +45,29 @@ def _q_state(entropy: np.ndarray) -> np.ndarray:  # type: ignore[type-arg]
 
 ROOTS = [3, 2**40 + 9, np.random.SeedSequence(5).spawn(4)[3],
          np.random.SeedSequence([1, 2, 3, 2**33]).spawn(2)[1].spawn(3)[2],
-         np.random.SeedSequence(2**130 + 17, spawn_key=(7, 2**35))]
+         np.random.SeedSequence(2**130 + 17, spawn_key=(7, 2**35)),
+         SeedKey(2**130 + 17, (7, 2**35)), SeedKey(0, (1, 4, 9))]
 
 
 @pytest.mark.parametrize("root", ROOTS, ids=range(len(ROOTS)))
-def test_branch_streams_match_dtcc_episodes(root: int | np.random.SeedSequence) -> None:
+def test_branch_streams_match_dtcc_episodes(root: Seed) -> None:
     for stream, top in (("train", 0), ("test", 1 << 63)):
         entropy = branch_entropy(root, BRANCHES[stream])
         got = episode_stream(entropy, 40, np.uint64(top)).tolist()
         assert got == episode_seeds(root, 40, stream)  # type: ignore[arg-type]
     q = _q_state(branch_entropy(root, BRANCHES["q"]))
     assert pcg64_words(q) == generator(root, "q").bit_generator.state["state"]
+    together = branch_entropies(root, (BRANCHES["train"], BRANCHES["q"]))
+    assert [a.tolist() for a in together] == [branch_entropy(root, BRANCHES["train"]).tolist(),
+                                              branch_entropy(root, BRANCHES["q"]).tolist()]
+
+
+@pytest.mark.parametrize("key", [SeedKey(0, (1, 4, 9)), SeedKey(2**70 + 3, (0, 2**40))])
+def test_a_seed_key_gives_the_streams_of_the_sequence_it_names(key: SeedKey) -> None:
+    """The gymnasium path's streams from a key are those of its built ``SeedSequence``."""
+    built = np.random.SeedSequence(key.entropy, spawn_key=key.spawn_key)
+    for stream in ("train", "test"):
+        assert episode_seeds(key, 30, stream) == episode_seeds(built, 30, stream)  # type: ignore[arg-type]
+    for name in ("q", "noise"):
+        assert (generator(key, name).random(20).tolist()  # type: ignore[arg-type]
+                == generator(built, name).random(20).tolist())  # type: ignore[arg-type]

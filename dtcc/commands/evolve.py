@@ -22,8 +22,6 @@ from dtcc.ir import to_text
 from dtcc.run import RunDir
 from dtcc.run.progress import ConsoleReporter
 from dtcc.run.scheduler import Scheduler, use_scheduler
-from dtcc.tabular.cli import evolve_command, is_tabular_config
-from dtcc.vision.config import is_vision_config
 from dtcc.workspace import grammar_for, task_for
 
 __all__ = ["register", "resolve_config"]
@@ -101,7 +99,8 @@ def _evolve(
     A config with ``[task] kind = "tabular"`` evolves a classifier on a CSV table instead.
     """
     command = "dtcc " + shlex.join(sys.argv[1:])
-    if config is not None and is_vision_config(config):
+    kind = task_kind(config) if config is not None else None  # the other kinds load lazily
+    if config is not None and kind == "vision":
         if grammar is not None or env is not None or population is not None \
                 or scheduler is not None:
             raise ConfigError("dtcc evolve", "--grammar, --env, --population and --scheduler "
@@ -112,16 +111,18 @@ def _evolve(
                                "generations": generations}, resume=resume, force=force,
                       command=command, quiet=quiet)
         return
-    if config is not None and _team(config, grammar, env, population):
+    if config is not None and _team(kind, grammar, env, population):
         from dtcc.marl.cli import evolve_command as evolve_team
 
         evolve_team(config, out, resume=resume, force=force, workers=workers, seed=seed,
                     generations=generations, command=command, console=Console(quiet=quiet))
         return
-    if config is not None and is_tabular_config(config):
+    if config is not None and kind == "tabular":
         if grammar is not None or env is not None or population is not None:
             raise ConfigError("dtcc evolve", "--grammar, --env and --population do not apply "
                               "to tabular configs (set them in the TOML)")
+        from dtcc.tabular.cli import evolve_command
+
         with use_scheduler(_scheduler(scheduler, Console(stderr=True, quiet=quiet))):
             evolve_command(config, out, resume=resume, force=force, workers=workers,
                            seed=seed, generations=generations, command=command,
@@ -151,13 +152,14 @@ def _evolve(
     _summary(Console(quiet=quiet), run_dir, finished)
 
 
-def _team(config: Path, grammar: str | None, env: str | None, population: int | None) -> bool:
-    """Whether the config is a team run (``[task] kind = "team"``, thesis chapter 6).
+def _team(kind: str | None, grammar: str | None, env: str | None, population: int | None
+          ) -> bool:
+    """Whether the config's ``kind`` is a team run (``[task] kind = "team"``, chapter 6).
 
     Read with ``task_kind`` rather than ``dtcc.marl``, whose import brings numba's feature
-    kernel: a gymnasium run should not pay for it.
+    kernel: a gymnasium run should not pay for it (nor for the vision or tabular modules).
     """
-    if task_kind(config) != "team":
+    if kind != "team":
         return False
     if grammar is not None or env is not None or population is not None:
         raise ConfigError("dtcc evolve", "--grammar, --env and --population do not apply "

@@ -1,6 +1,6 @@
 """What ``dtcc evolve`` calls for tables; the CLI stays a thin layer.
 
-``is_tabular_config`` lets ``dtcc evolve`` dispatch on ``[task] kind``; ``evolve_command``
+``dtcc evolve`` imports this module only for ``[task] kind = "tabular"``; ``evolve_command``
 runs with progress on stderr and prints the outcome as a table (``dtcc test --data`` lives in
 ``dtcc.commands.test``).
 """
@@ -13,17 +13,11 @@ from typing import Any
 from rich.console import Console
 from rich.table import Table
 
-from dtcc.config import task_kind
 from dtcc.run.progress import ConsoleReporter
 from dtcc.tabular.finish import TabularOutcome
 from dtcc.tabular.run import evolve_tabular, resolve_config
 
-__all__ = ["evolve_command", "is_tabular_config"]
-
-
-def is_tabular_config(path: str | Path) -> bool:
-    """Whether a TOML file says ``[task] kind = "tabular"`` (False if unreadable)."""
-    return task_kind(path) == "tabular"
+__all__ = ["evolve_command"]
 
 
 def evolve_command(config: str | Path, out: str | Path | None = None, *, resume: bool = False,

@@ -81,6 +81,8 @@ class NativeEvaluator:
                                             dict[tuple[int, int], _Array],
                                             tuple[Leaf, ...]]] = OrderedDict()
         self._gymnasium: Evaluator | None = None
+        self._discrete = (task.n_actions, np.zeros(0), np.zeros(0))  # read-only in the kernels
+        self._no_obs = np.zeros((0, N_OBS[code]))
 
     def _scaling_arrays(self, features: Features | None) -> tuple[_Array, _Array]:
         """The min-max stage's lows and spans (as ``dtcc.ir.features``), empty for identity."""
@@ -133,7 +135,7 @@ class NativeEvaluator:
         if not self._slots:
             if table is not None:
                 raise DtccError(f"task {self.task.id}", "a discrete task takes no action table")
-            return self.task.n_actions, np.zeros(0), np.zeros(0)
+            return self._discrete
         if not table or any(len(row) != 1 for row in table):
             raise DtccError(f"task {self.task.id}", "needs an action table of rows of 1 "
                             "numbers (one per action component)")
@@ -143,7 +145,7 @@ class NativeEvaluator:
     def _first_obs(self, entropy: _Array, n: int, top: int) -> _Array:
         """Reset observations the kernel cannot compute itself (Acrobot), else none."""
         if self.env_code != ACROBOT:
-            return np.zeros((0, N_OBS[self.env_code]))
+            return self._no_obs
         seeds = episode_stream(entropy, n, np.uint64(top))
         return first_observations(self.env_code, reset_states(self.env_code, seeds))
 

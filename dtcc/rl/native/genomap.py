@@ -20,6 +20,7 @@ grammar, with and without wrapping); ``None`` where ``DirectMapper`` gives None,
 from __future__ import annotations
 
 import bisect
+import functools
 from dataclasses import dataclass
 from typing import Any, Final
 
@@ -56,11 +57,21 @@ class FlatGenome:
     outputs: tuple[Output, ...]
 
     def forced(self, n_actions: int, slots: bool) -> _Array:
-        """``fixed_actions`` of the tree (``-1`` for learned leaves), with its errors."""
+        """``fixed_actions`` of the tree (``-1`` for learned leaves), with its errors.
+
+        The kernels only read it, so trees of learned leaves share one array per size.
+        """
         if all(isinstance(o, Learned) for o in self.outputs):
-            return np.full(self.plans.size, -1, dtype=np.int64)
+            return _all_learned(self.plans.size)
         found = [Leaf(i, self.outputs[p]) for i, p in enumerate(self.plans.tolist())]
         return np.array(fixed_actions(found[0], n_actions, -1, slots, found), dtype=np.int64)
+
+
+@functools.lru_cache(maxsize=256)
+def _all_learned(n_leaves: int) -> _Array:
+    """``n_leaves`` times ``-1``, one shared copy per size (writable: a read-only array is
+    another numba type, so another compilation of the kernels)."""
+    return np.full(n_leaves, -1, dtype=np.int64)
 
 
 @njit(cache=True, inline="always")
@@ -306,10 +317,10 @@ class FlatMapper:
                 ids = [-1] * len(ids)
             for i, key in enumerate(found):
                 if ids[i] < 0:
-                    found = self._resolve(key)
-                    if found is None:
+                    row = self._resolve(key)
+                    if row is None:
                         return None
-                    ids[i] = found
+                    ids[i] = row
         return np.array(ids, dtype=np.int64)
 
     def _resolve(self, key: int) -> int | None:

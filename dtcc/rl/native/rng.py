@@ -218,6 +218,8 @@ def branch_entropies(seed: Seed, branches: tuple[int, ...]) -> list[np.ndarray[A
     words = [w for v in values for w in entropy_words(int(v))]
     words += [0] * (_POOL - len(words))
     words += [w for v in spawn_key for w in entropy_words(int(v))]
+    if all(b < 1 << 32 for b in branches):  # one word each: one array, a row per branch
+        return list(np.array([[*words, b] for b in branches], dtype=np.uint64))
     return [np.array(words + entropy_words(b), dtype=np.uint64) for b in branches]
 
 

@@ -102,7 +102,7 @@ _PARTS: dict[str, str] = {
     "numba": "import numba",
     "numba and the cached kernels": ("from dtcc.rl.native.evaluator import warm_up; "
                                      "warm_up()"),
-    "matplotlib and one figure": (
+    "the fitness figure (Pillow)": (
         "from dtcc.plots import fitness_plot; import tempfile, os; "
         "fitness_plot(os.path.join(tempfile.mkdtemp(), 'f.png'), list(range(61)), "
         "[float(i) for i in range(61)], [0.5 * i for i in range(61)], 't')"),

@@ -1,4 +1,4 @@
-"""PNG figures of a run, drawn with matplotlib's Agg canvas.
+"""PNG figures drawn with matplotlib's Agg canvas (a run's fitness curve: ``dtcc.curves``).
 
 Figures are ``matplotlib.figure.Figure`` objects made by ``new_figure``, never pyplot's:
 pyplot's import (a tenth of a second here) and its global registry of open figures buy
@@ -14,9 +14,10 @@ from pathlib import Path
 from typing import Any
 
 from dtcc.artifacts import write_bytes
+from dtcc.curves import BLUE, GREEN, ORANGE, Curve, curves_png
 
-__all__ = ["actions_plot", "colour_map", "fitness_plot", "generation_axes", "new_figure",
-           "png_bytes", "save_figure", "save_generation_figure"]
+__all__ = ["actions_plot", "colour_map", "fitness_plot", "new_figure", "png_bytes",
+           "save_figure"]
 
 
 def fitness_plot(
@@ -28,17 +29,10 @@ def fitness_plot(
     threshold: float | None = None,
 ) -> Path:
     """Best and mean fitness per generation (the thesis' Figures 3.2–3.7), written atomically."""
-    fig, ax = generation_axes()
-    ax.plot(generations, best, label="best", color="tab:blue", linewidth=2)
-    ax.plot(generations, mean, label="mean (valid)", color="tab:orange", linewidth=1)
-    if threshold is not None:
-        ax.axhline(threshold, color="tab:green", linestyle="--", linewidth=1, label="solved")
-    return save_generation_figure(fig, ax, path, title, "fitness (mean training return)")
-
-
-def generation_axes() -> tuple[Any, Any]:
-    """A figure and axes for curves over generations, the size every run kind's figure has."""
-    return new_figure((7, 4), 110)
+    solved = None if threshold is None else Curve("solved", [threshold], GREEN, 1.0, True)
+    return curves_png(path, generations, [Curve("best", best, BLUE, 2.0),
+                                          Curve("mean (valid)", mean, ORANGE, 1.0)],
+                      title=title, ylabel="fitness (mean training return)", threshold=solved)
 
 
 def new_figure(size: tuple[float, float], dpi: int, *grid: int, **layout: Any
@@ -56,22 +50,6 @@ def colour_map(name: str, n: int | None = None) -> Any:
 
     found = colormaps[name]
     return found if n is None else found.resampled(n)
-
-
-def save_generation_figure(fig: Any, ax: Any, path: str | os.PathLike[str], title: str,
-                           ylabel: str, legend: str = "lower right",
-                           figure_legend: bool = False) -> Path:
-    """Label, title, grid and legend a ``generation_axes`` figure, then ``save_figure`` it.
-
-    ``figure_legend`` puts one legend on the figure (it then lists twin axes' curves too).
-    """
-    ax.set_xlabel("generation")
-    ax.set_ylabel(ylabel)
-    ax.set_title(title)
-    ax.grid(alpha=0.3)
-    (fig if figure_legend else ax).legend(loc=legend)
-    fig.tight_layout()
-    return save_figure(fig, path)
 
 
 def save_figure(fig: Any, path: str | os.PathLike[str]) -> Path:

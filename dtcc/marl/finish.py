@@ -11,6 +11,7 @@ import hashlib
 from collections.abc import Sequence
 from pathlib import Path
 
+from dtcc.curves import BLUE, ORANGE, RED, Curve, curves_png
 from dtcc.errors import ConfigError
 from dtcc.ir.nodes import Learned
 from dtcc.ir.parse import parse
@@ -21,7 +22,6 @@ from dtcc.marl.task import MultiAgentTask, get_task
 from dtcc.marl.team import Agent, Team
 from dtcc.marl.testing import test_team, with_coverage
 from dtcc.metrics import complexity, depth, splits
-from dtcc.plots import generation_axes, save_generation_figure
 from dtcc.policy import LeafStats
 from dtcc.run import LogRows, RunDir
 from dtcc.workspace import resolve_grammar
@@ -61,15 +61,13 @@ def build_team(config: TeamConfig, bests: Sequence[AgentBest | None], command: s
 def team_plot(path: Path, rows: LogRows, title: str) -> Path:
     """Max and mean fitness per generation (thesis Figure 6.3), and the teams' kills."""
     gens = [int(r["generation"]) for r in rows]
-    fig, ax = generation_axes()
-    ax.plot(gens, [r["best"] for r in rows], label="max", color="tab:blue", linewidth=2)
-    ax.plot(gens, [r["mean"] for r in rows], label="mean (valid)", color="tab:orange")
-    kills = ax.twinx()
-    kills.plot(gens, [r["kills_mean"] for r in rows], color="tab:red", linestyle=":",
-               label="mean team kills")
-    kills.set_ylabel("team kills per episode")
-    return save_generation_figure(fig, ax, path, title, "fitness (70th percentile of returns)",
-                                  figure_legend=True)
+    curves = [Curve("max", [r["best"] for r in rows], BLUE, 2.0),
+              Curve("mean (valid)", [r["mean"] for r in rows], ORANGE),
+              Curve("mean team kills", [r["kills_mean"] for r in rows], RED, dashed=True,
+                    right=True)]
+    return curves_png(path, gens, curves, title=title,
+                      ylabel="fitness (70th percentile of returns)",
+                      right_label="team kills per episode")
 
 
 def finish_team(config: TeamConfig, run_dir: RunDir, bests: Sequence[AgentBest | None],

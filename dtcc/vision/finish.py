@@ -16,9 +16,9 @@ from typing import Any
 
 import numpy as np
 
+from dtcc.curves import BLUE, CYAN, GREY, ORANGE, Curve, curves_png
 from dtcc.ir.nodes import Tree
 from dtcc.passes import deadcode, merge
-from dtcc.plots import generation_axes, save_generation_figure
 from dtcc.policy import Policy
 from dtcc.rl.closure import compile_tree
 from dtcc.run import LogRows, RunDir
@@ -35,14 +35,12 @@ __all__ = ["evaluations_plot", "finish_pipeline", "fitness_figure", "simplified"
 
 def fitness_figure(path: str | os.PathLike[str], rows: LogRows, title: str) -> Path:
     """Figure 5.5's left half: best pair score per generation, best ever, mean tree fitness."""
-    fig, ax = generation_axes()
     gens = [int(r["generation"]) for r in rows]
-    ax.plot(gens, [r["best_ever"] for r in rows], label="best ever", color="tab:blue",
-            linewidth=2)
-    ax.plot(gens, [r["best"] for r in rows], label="best this generation", color="tab:cyan")
-    ax.plot(gens, [r["mean_tree"] for r in rows], label="mean tree fitness (max over pairs)",
-            color="tab:orange", linewidth=1)
-    return save_generation_figure(fig, ax, path, title, "mean episode return")
+    curves = [Curve("best ever", [r["best_ever"] for r in rows], BLUE, 2.0),
+              Curve("best this generation", [r["best"] for r in rows], CYAN),
+              Curve("mean tree fitness (max over pairs)", [r["mean_tree"] for r in rows],
+                    ORANGE, 1.0)]
+    return curves_png(path, gens, curves, title=title, ylabel="mean episode return")
 
 
 def evaluations_plot(path: str | os.PathLike[str], rows: LogRows, title: str) -> Path:
@@ -54,12 +52,11 @@ def evaluations_plot(path: str | os.PathLike[str], rows: LogRows, title: str) ->
         total_p += int(r["pairs"])
         done.append(total_e)
         pairs.append(total_p)
-    fig, ax = generation_axes()
-    ax.plot(gens, pairs, label="without clustering", color="tab:gray", linestyle="--")
-    ax.plot(gens, done, label="with DBSCAN clustering", color="tab:blue", linewidth=2)
+    curves = [Curve("without clustering", pairs, GREY, dashed=True),
+              Curve("with DBSCAN clustering", done, BLUE, 2.0)]
     saved = 1 - total_e / total_p if total_p else 0.0
-    return save_generation_figure(fig, ax, path, f"{title}: {saved:.0%} of evaluations saved",
-                                  "cumulative evaluations", legend="upper left")
+    return curves_png(path, gens, curves, title=f"{title}: {saved:.0%} of evaluations saved",
+                      ylabel="cumulative evaluations")
 
 
 def simplified(tree: Tree, out: int, n_inputs: int) -> Tree:

@@ -69,8 +69,11 @@ class FlatGenome:
 
 @functools.lru_cache(maxsize=256)
 def _all_learned(n_leaves: int) -> _Array:
-    """``n_leaves`` times ``-1``, one shared copy per size (writable: a read-only array is
-    another numba type, so another compilation of the kernels)."""
+    """``n_leaves`` times ``-1``, one shared copy per size.
+
+    Writable, though never written: a read-only array is another numba type, so another
+    compilation of the kernels.
+    """
     return np.full(n_leaves, -1, dtype=np.int64)
 
 

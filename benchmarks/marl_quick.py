@@ -5,7 +5,8 @@ For each run seed (``--seeds``, default 0 1 2): ``dtcc evolve examples/quick/bat
 best.team.json: every team is tested on the same 100 episodes, and so is a random blue team
 (``--baseline random``, once). Per seed: the kills margin over the random team in standard
 errors of the difference. The figures go to benchmarks/results/marl_quick.json (scratch
-copy unless --write).
+copy unless --write). ``--generations N`` runs the same config for N generations instead
+(how the quick scale responds to a longer search) and writes marl_quick_gN.json.
 """
 
 from __future__ import annotations
@@ -34,13 +35,16 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--config", default="examples/quick/battlefield.toml")
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    parser.add_argument("--generations", type=int, default=None,
+                        help="override the config's [run] generations")
     add_write_flag(parser)
     args = parser.parse_args()
+    longer = () if args.generations is None else ("--generations", str(args.generations))
     runs, random = [], None
     with tempfile.TemporaryDirectory() as tmp:
         for seed in args.seeds:
             out = Path(tmp) / f"run-{seed}"
-            runs.append(_run(ROOT / args.config, seed, out))
+            runs.append(_run(ROOT / args.config, seed, out, *longer))
             if random is None:
                 random = _test(out / "best.team.json", "--seed", "0", "--baseline", "random")
             print(json.dumps({"seed": seed, "kills_mean": runs[-1]["team"]["kills_mean"],
@@ -48,16 +52,19 @@ def main() -> None:
     assert random is not None
     for run in runs:
         run["kills_margin_se"] = _margin(run["team"], random)
-    data = {"config": args.config, "seeds": args.seeds, "test_seed": 0, "random": random,
+    data = {"config": args.config, "seeds": args.seeds, "generations": args.generations,
+            "test_seed": 0, "random": random,
             "kills_mean_per_seed": [r["team"]["kills_mean"] for r in runs],
             "kills_margin_se_per_seed": [round(r["kills_margin_se"], 2) for r in runs],
             "runs": runs}
-    save("marl_quick.json", data, args.write)
+    name = "marl_quick.json" if args.generations is None else \
+        f"marl_quick_g{args.generations}.json"
+    save(name, data, args.write)
 
 
-def _run(config: Path, seed: int, out: Path) -> dict[str, Any]:
-    """One evolve + test of the quick config with this run seed."""
-    seconds = dtcc_evolve(config, seed, out)
+def _run(config: Path, seed: int, out: Path, *options: str) -> dict[str, Any]:
+    """One evolve (``options`` passed on) + test of the quick config with this run seed."""
+    seconds = dtcc_evolve(config, seed, out, *options)
     team = out / "best.team.json"
     doc = json.loads(team.read_text())
     start = time.perf_counter()

@@ -36,6 +36,7 @@ _SCALE: Final = 2  # drawn at twice the size, then scaled down (antialiasing)
 _MARGINS: Final = (72, 36, 22, 52)  # left, top, right (no right axis), bottom
 _RIGHT_AXIS: Final = 72
 _DASH: Final = (7.0, 4.0)
+_LIMIT: Final = 1e300  # values are clipped to ±this, so an axis span stays finite
 
 
 @dataclass(frozen=True)
@@ -102,8 +103,13 @@ class Frame:
         return bottom - (value - low) / (high - low) * (bottom - top)
 
 
+def _clipped(value: float) -> float:
+    return min(max(float(value), -_LIMIT), _LIMIT)
+
+
 def _finite(values: Sequence[float]) -> list[float]:
-    return [float(v) for v in values if math.isfinite(float(v))]
+    """The finite values, clipped to ±``_LIMIT`` (non-finite ones are gaps)."""
+    return [_clipped(v) for v in values if math.isfinite(float(v))]
 
 
 def _range(curves: Sequence[Curve], extra: Sequence[float] = ()) -> tuple[
@@ -205,7 +211,7 @@ def _segments(frame: Frame, xs: Sequence[float], curve: Curve,
     runs: list[list[tuple[float, float]]] = [[]]
     for x, v in zip(xs, curve.values, strict=True):
         if math.isfinite(float(v)):
-            runs[-1].append((frame.x(x), frame.y(float(v), y_range)))
+            runs[-1].append((frame.x(x), frame.y(_clipped(v), y_range)))
         elif runs[-1]:
             runs.append([])
     return [r for r in runs if r]

@@ -105,3 +105,11 @@ def test_the_best_legend_corner_keeps_the_curves_visible() -> None:
     image = _pixels(png)
     for g in range(6):  # no point of the curve is hidden under the legend
         assert _near(image, frame.x(g), frame.y(10.0 - values[g]), BLUE), g
+
+
+def test_extreme_values_are_drawn_without_overflow() -> None:
+    """A span wider than the largest float still gives a figure (values clipped)."""
+    png, frame = render(range(3), [Curve("c", [1e308, -1e308, 0.0], BLUE)], title="t",
+                        ylabel="y")
+    _pixels(png)
+    assert math.isfinite(frame.y_range[1] - frame.y_range[0])

@@ -22,7 +22,7 @@ import numpy as np
 from dtcc.rl.qlearning import LeafTables, QParams, UniformStream
 
 __all__ = ["BRANCHES", "EnvStep", "Seed", "SeedKey", "episode_seeds", "generator",
-           "greedy_episode", "learning_episode", "seed_sequence"]
+           "greedy_episode", "learning_episode", "root_fields", "seed_sequence"]
 
 EnvStep = Callable[[int], tuple[Any, Any, Any, Any, Any]]
 TreeFn = Callable[[tuple[float, ...]], int]
@@ -58,10 +58,17 @@ def seed_sequence(seed: Seed) -> np.random.SeedSequence:
     return seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
 
 
+def root_fields(seed: Seed) -> tuple[Any, tuple[int, ...]]:
+    """A seed's entropy and spawn key, read without building a ``SeedSequence``."""
+    if isinstance(seed, (SeedKey, np.random.SeedSequence)):
+        return seed.entropy, tuple(seed.spawn_key)
+    return int(seed), ()
+
+
 def _branch(seed: Seed, name: str) -> np.random.SeedSequence:
     # Built from entropy + spawn key rather than .spawn(), which would mutate the parent.
-    root = seed if isinstance(seed, SeedKey) else seed_sequence(seed)
-    return np.random.SeedSequence(root.entropy, spawn_key=(*root.spawn_key, BRANCHES[name]))
+    entropy, spawn_key = root_fields(seed)
+    return np.random.SeedSequence(entropy, spawn_key=(*spawn_key, BRANCHES[name]))
 
 
 def episode_seeds(seed: Seed, n: int,

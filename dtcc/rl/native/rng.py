@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from dtcc.jit import njit
-from dtcc.rl.episodes import Seed, SeedKey
+from dtcc.rl.episodes import Seed, root_fields
 
 __all__ = ["branch_entropies", "branch_entropy", "entropy_words", "episode_stream",
            "next_double", "pcg64_words", "seed_integer", "seed_pcg64", "seed_state",
@@ -210,10 +210,7 @@ def branch_entropy(seed: Seed, branch: int) -> np.ndarray[Any, Any]:
 
 def branch_entropies(seed: Seed, branches: tuple[int, ...]) -> list[np.ndarray[Any, Any]]:
     """``branch_entropy`` of several branches of one seed, its own words read once."""
-    if isinstance(seed, (np.random.SeedSequence, SeedKey)):  # a sequence is not rebuilt
-        entropy, spawn_key = seed.entropy, tuple(seed.spawn_key)
-    else:
-        entropy, spawn_key = int(seed), ()
+    entropy, spawn_key = root_fields(seed)
     values = [entropy] if isinstance(entropy, int) else list(entropy or ())
     words = [w for v in values for w in entropy_words(int(v))]
     words += [0] * (_POOL - len(words))

@@ -5,9 +5,12 @@ the task's input bounds is replaced by the branch that is always taken. Proofs a
 
 - tests whose linear form reads one variable use interval reasoning with open and closed
   ends (``x < c`` false means ``x >= c``, so ``x < -1`` then ``x < -1`` is proven true);
-- other linear tests use exact linear programming over the rationals (sympy's simplex,
-  ``linprog``); strict inequalities are handled exactly with a slack variable ``t``: a system
-  with strict rows ``a·x < b`` is feasible iff ``max t`` subject to ``a·x + t <= b`` is > 0;
+- other linear tests use exact linear programming over the rationals (``exact_lp``: a
+  rational simplex whose every answer is checked — a point substituted back, an
+  infeasibility certified by multipliers — with Fourier–Motzkin behind it); strict
+  inequalities are handled exactly with a slack variable ``t``: a system with strict rows
+  ``a·x < b`` is feasible iff ``max t`` subject to ``a·x + t <= b`` is > 0. Each proof has
+  a time limit (``timeout``); one that runs over it decides nothing;
 - non-linear tests (calls, products of variables, division by a variable) are left alone
   and say nothing to the tests below them.
 
@@ -35,33 +38,38 @@ the path's own tests constrain the inputs.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from fractions import Fraction
-from functools import lru_cache
 from typing import TypeAlias
 
 from dtcc.errors import IRError
 from dtcc.ir.interpret import test as evaluate_test
 from dtcc.ir.nodes import Compare, Const, Leaf, Split, Tree, Var
 from dtcc.ir.walk import expr_vars, number_leaves
+from dtcc.passes.exact_lp import Deadline, Feasible, Row, Timeout, deepest, solve
 from dtcc.passes.floats import rounding_error
 from dtcc.passes.linear import Constraint, Linear, compare_form
 
-__all__ = ["NEGATION", "deadcode", "decide", "feasible", "holds_region", "learn", "tighten",
-           "witness"]
+__all__ = ["NEGATION", "PROOF_SECONDS", "Timeout", "canonical", "deadcode", "decide",
+           "feasible", "holds_region", "learn", "tighten", "witness"]
 
 Box: TypeAlias = tuple[tuple[float, float], ...]
 Alternatives: TypeAlias = tuple[tuple[Constraint, ...], ...]
-_MAX_LP_ROWS = 64  # beyond this a proof is not attempted (sympy's simplex is exact but slow)
+_MAX_LP_ROWS = 64  # beyond this a proof is not attempted
+PROOF_SECONDS = 2.0
+"""Default time for one proof (one split of ``deadcode``): past it the split is kept."""
 NEGATION = {"<": ">=", "<=": ">", ">": "<=", ">=": "<", "==": "!=", "!=": "=="}
 
 
-def deadcode(tree: Tree, bounds: Sequence[tuple[float, float]] | None = None) -> Tree:
+def deadcode(tree: Tree, bounds: Sequence[tuple[float, float]] | None = None,
+             timeout: float | None = PROOF_SECONDS) -> Tree:
     """Remove the branches that provably cannot be taken; leaf ids are renumbered.
 
     Args:
         tree: the tree to prune.
         bounds: ``(low, high)`` per input, ``±inf`` allowed; inputs past the end are free.
+        timeout: seconds one split's proof may take (``None``: no limit); a split whose
+            proof runs over it is kept as it is.
 
     Returns:
         A tree that decides as ``tree`` on every observation the module contract covers.
@@ -70,7 +78,7 @@ def deadcode(tree: Tree, bounds: Sequence[tuple[float, float]] | None = None) ->
         IRError: a bound is NaN or has ``low > high``.
     """
     box = _check_bounds(bounds)
-    return number_leaves(_prune(tree, (), box))
+    return number_leaves(_prune(tree, (), box, timeout))
 
 
 def _check_bounds(bounds: Sequence[tuple[float, float]] | None) -> Box:
@@ -83,21 +91,21 @@ def _check_bounds(bounds: Sequence[tuple[float, float]] | None) -> Box:
     return tuple(box)
 
 
-def _prune(node: Tree, path: tuple[Constraint, ...], box: Box) -> Tree:
+def _prune(node: Tree, path: tuple[Constraint, ...], box: Box, timeout: float | None) -> Tree:
     match node:
         case Leaf():
             return node
         case Split(test=test, then=then, other=other):
-            verdict = decide(test, path, box)
+            verdict = decide(test, path, box, timeout)
             if verdict is True:
-                return _prune(then, path, box)
+                return _prune(then, path, box, timeout)
             if verdict is False:
-                return _prune(other, path, box)
+                return _prune(other, path, box, timeout)
             then_box, other_box = tighten(box, test, test.op), tighten(box, test, NEGATION[test.op])
             then_path = path + learn(test, test.op, then_box)
             other_path = path + learn(test, NEGATION[test.op], other_box)
-            return Split(test, _prune(then, then_path, then_box),
-                         _prune(other, other_path, other_box))
+            return Split(test, _prune(then, then_path, then_box, timeout),
+                         _prune(other, other_path, other_box, timeout))
         case _:
             raise TypeError(f"not a tree node: {type(node).__name__}")
 
@@ -201,32 +209,64 @@ def learn(test: Compare, op: str, box: Box) -> tuple[Constraint, ...]:
             return ()
 
 
-def decide(test: Compare, path: tuple[Constraint, ...], box: Box) -> bool | None:
-    """True / False when the float test is proven constant on the path, else None."""
+def decide(test: Compare, path: tuple[Constraint, ...], box: Box,
+           timeout: float | None = PROOF_SECONDS) -> bool | None:
+    """True / False when the float test is proven constant on the path, else None.
+
+    A proof that runs past ``timeout`` seconds decides nothing (the test stays).
+    """
     if not any(True for side in (test.left, test.right) for _ in expr_vars(side)):
         return evaluate_test(test, ())  # no input read: run time computes exactly this
     found = _float_form(test, box)
     if found is None:
         return None
     form, margin = found
-    if not any(_feasible(path, alt, box) for alt in holds_region(test.op, form, margin)):
-        return True
-    negated = NEGATION[test.op]
-    if not any(_feasible(path, alt, box) for alt in holds_region(negated, form, margin)):
-        return False
+    deadline = Deadline(timeout)
+    try:
+        if not any(_feasible(path, alt, box, deadline)
+                   for alt in holds_region(test.op, form, margin)):
+            return True
+        negated = NEGATION[test.op]
+        if not any(_feasible(path, alt, box, deadline)
+                   for alt in holds_region(negated, form, margin)):
+            return False
+    except Timeout:
+        return None
     return None
 
 
-def _feasible(path: tuple[Constraint, ...], extra: tuple[Constraint, ...], box: Box) -> bool:
-    """Whether path ∧ extra ∧ bounds has a real solution (True when the question is too big)."""
+def _feasible(path: tuple[Constraint, ...], extra: tuple[Constraint, ...], box: Box,
+              deadline: Deadline) -> bool:
+    """Whether path ∧ extra ∧ bounds has a real solution (True when the question is too big).
+
+    Raises:
+        Timeout: the exact LP did not answer before the deadline.
+    """
     candidates = _relevant(path, extra)
     for row in candidates:
         if row.form.is_constant and not _holds(row.rel, row.form.const):
             return False
-    rows = tuple(row for row in candidates if not row.form.is_constant)
-    used = sorted({i for row in rows for i, _ in row.form.coeffs})
+    rows = canonical(row for row in candidates if not row.form.is_constant)
+    used = tuple(sorted({i for row in rows for i, _ in row.form.coeffs}))
     local = tuple(box[i] if i < len(box) else (-math.inf, math.inf) for i in used)
-    return _solve(frozenset(rows), tuple(used), local)
+    key = (rows, used, local)
+    known = _ANSWERS.get(key)
+    if known is None:
+        known = _solve(rows, used, local, deadline)  # a Timeout is not remembered
+        if len(_ANSWERS) >= _CACHE_SIZE:
+            _ANSWERS.clear()
+        _ANSWERS[key] = known
+    return known
+
+
+def canonical(rows: Iterable[Constraint]) -> tuple[Constraint, ...]:
+    """The distinct rows in one fixed order (by relation, coefficients, constant).
+
+    Sets of rows hash their relation strings, whose order changes with ``PYTHONHASHSEED``;
+    the LP's answer (which vertex, which point) depends on the row order, so proofs and
+    counterexamples are computed from this order only.
+    """
+    return tuple(sorted(set(rows), key=lambda r: (r.rel, r.form.coeffs, r.form.const)))
 
 
 def _holds(rel: str, value: Fraction) -> bool:
@@ -251,19 +291,24 @@ def _relevant(path: tuple[Constraint, ...], extra: tuple[Constraint, ...]) -> li
     return chosen
 
 
-@lru_cache(maxsize=8192)
-def _solve(rows: frozenset[Constraint], used: tuple[int, ...], local: Box) -> bool:
+_CACHE_SIZE = 8192
+_ANSWERS: dict[tuple[tuple[Constraint, ...], tuple[int, ...], Box], bool] = {}
+
+
+def _solve(rows: tuple[Constraint, ...], used: tuple[int, ...], local: Box,
+           deadline: Deadline) -> bool:
     if all(len(row.form.coeffs) == 1 for row in rows):
         return _intervals(rows, dict(zip(used, local, strict=True)))
     if len(rows) + 2 * len(used) > _MAX_LP_ROWS:
         return True
-    return _lp_feasible(rows, dict(zip(used, local, strict=True)))
+    system, _ = _system(rows, used, local)
+    return isinstance(solve(system, len(used), deadline), Feasible)
 
 
 End: TypeAlias = tuple[Fraction | None, bool]  # (value or None for infinite, strict)
 
 
-def _intervals(rows: frozenset[Constraint], box: dict[int, tuple[float, float]]) -> bool:
+def _intervals(rows: Iterable[Constraint], box: dict[int, tuple[float, float]]) -> bool:
     """Exact feasibility of one-variable rows: intersect intervals with open/closed ends."""
     lows: dict[int, End] = {i: _bound(lo) for i, (lo, _) in box.items()}
     highs: dict[int, End] = {i: _bound(hi) for i, (_, hi) in box.items()}
@@ -296,96 +341,63 @@ def _tighter(old: End, new: End, upper: bool) -> End:
     return new if closer else old
 
 
-Matrix: TypeAlias = list[list[Fraction]]
-"""Rows of exact rationals. sympy's simplex is imported where an LP runs: most trees
-(orthogonal ones) never need it, and importing sympy costs a third of a second."""
+def _system(rows: Sequence[Constraint], used: Sequence[int],
+            local: Box) -> tuple[list[Row], list[bool]]:
+    """The rows and the finite input bounds as dense rows over ``used``, in a fixed order.
 
-
-def _lp_feasible(rows: frozenset[Constraint], box: dict[int, tuple[float, float]]) -> bool:
-    """Exact feasibility by simplex; strict rows get a shared slack ``t`` that must be > 0."""
-    from sympy.solvers.simplex import InfeasibleLPError, UnboundedLPError, linprog
-
-    strict = any(row.rel == "<" for row in rows)
-    upper, limits, equal, targets, objective = _matrices(rows, box, strict)
-    try:
-        optimum, _ = linprog(objective, upper, limits, equal or None, targets or None)
-    except InfeasibleLPError:
-        return False
-    except UnboundedLPError:
-        return True
-    return bool(-optimum > 0) if strict else True
-
-
-def _matrices(
-    rows: frozenset[Constraint], box: dict[int, tuple[float, float]], strict: bool
-) -> tuple[Matrix, list[Fraction], Matrix, list[Fraction], list[Fraction]]:
-    """``A_ub, b_ub, A_eq, b_eq, c`` for ``linprog``, whose columns are all >= 0.
-
-    sympy's ``bounds`` argument is not reliable in sympy 1.14, so each free variable is split
-    as ``p - q`` and input bounds become rows. Columns: ``p_0 … p_k, q_0 … q_k, p_t, q_t``.
+    The second list marks the rows a deep point keeps away from (the path's own
+    inequalities; the bounds may be a single value, which leaves no room).
     """
-    column = {index: position for position, index in enumerate(sorted(box))}
-    width = len(column)
-
-    def line(weights: dict[int, Fraction], slack: int) -> list[Fraction]:
-        cells = [Fraction(0)] * (2 * width + 2)
-        for index, weight in weights.items():
-            cells[column[index]], cells[width + column[index]] = weight, -weight
-        cells[2 * width], cells[2 * width + 1] = Fraction(slack), Fraction(-slack)
-        return cells
-
-    upper: Matrix = []
-    limits: list[Fraction] = []
-    equal: Matrix = []
-    targets: list[Fraction] = []
+    column = {index: position for position, index in enumerate(used)}
+    zero = (Fraction(0),) * len(used)
+    system: list[Row] = []
     for row in rows:
-        if row.rel == "==":
-            equal.append(line(dict(row.form.coeffs), 0))
-            targets.append(-row.form.const)
-        else:
-            upper.append(line(dict(row.form.coeffs), 1 if row.rel == "<" else 0))
-            limits.append(-row.form.const)
-    for index, (low, high) in box.items():
+        cells = list(zero)
+        for index, weight in row.form.coeffs:
+            cells[column[index]] = weight
+        system.append(Row(tuple(cells), row.rel, -row.form.const))
+    room = [row.rel != "==" for row in system]
+    for position, (low, high) in enumerate(local):
         for sign, end in ((1, high), (-1, -low)):
             if not math.isinf(end):
-                upper.append(line({index: Fraction(sign)}, 0))
-                limits.append(Fraction(end))
-    upper.append(line({}, 1))  # t <= 1 when strict rows ask for a margin, else t <= 0
-    limits.append(Fraction(1 if strict else 0))
-    return upper, limits, equal, targets, line({}, -1 if strict else 0)
+                cells = list(zero)
+                cells[position] = Fraction(sign)
+                system.append(Row(tuple(cells), "<=", Fraction(end)))
+                room.append(False)
+    return system, room
 
 
-def feasible(rows: Sequence[Constraint], box: Box) -> bool:
-    """Whether the rows and the box have a real solution (True when too big to decide)."""
-    return _feasible((), tuple(rows), box)
+def feasible(rows: Sequence[Constraint], box: Box,
+             deadline: Deadline | None = None) -> bool:
+    """Whether the rows and the box have a real solution (True when too big to decide).
+
+    Raises:
+        Timeout: the exact LP did not answer before ``deadline``.
+    """
+    return _feasible((), tuple(rows), box, deadline or Deadline(None))
 
 
-def witness(rows: Sequence[Constraint], box: Box) -> dict[int, Fraction] | None:
+def witness(rows: Sequence[Constraint], box: Box,
+            deadline: Deadline | None = None) -> dict[int, Fraction] | None:
     """A real solution of the rows within the box, as deep inside them as the LP finds.
 
-    Every inequality gets the shared slack ``t`` (maximised, at most 1), so the point keeps
-    away from the boundaries when it can; without room it may lie on a non-strict one.
-    ``None`` when infeasible or too big.
-    """
-    from sympy.solvers.simplex import InfeasibleLPError, UnboundedLPError, linprog
+    Every inequality of the rows gets the shared slack ``t`` (maximised, at most 1), so
+    the point keeps away from their boundaries when it can; without room it may lie on a
+    non-strict one. The point is checked against every row; ``None`` when infeasible or
+    too big.
 
-    live = tuple(row for row in rows if not row.form.is_constant)
+    Raises:
+        Timeout: the exact LP did not answer before ``deadline``.
+    """
+    live = canonical(row for row in rows if not row.form.is_constant)
     if any(not _holds(row.rel, row.form.const) for row in rows if row.form.is_constant):
         return None
-    used = sorted({i for row in live for i, _ in row.form.coeffs})
+    used = tuple(sorted({i for row in live for i, _ in row.form.coeffs}))
     if len(live) + 2 * len(used) > _MAX_LP_ROWS:
         return None
-    local = {i: box[i] if i < len(box) else (-math.inf, math.inf) for i in used}
-    deep = frozenset(Constraint(r.form, "<") if r.rel == "<=" else r for r in live)
-    for attempt in (deep, frozenset(live)):
-        upper, limits, equal, targets, objective = _matrices(attempt, local, True)
-        try:
-            optimum, point = linprog(objective, upper, limits, equal or None, targets or None)
-        except (InfeasibleLPError, UnboundedLPError):
-            continue
-        strict = any(row.rel == "<" for row in attempt)
-        if strict and not -optimum > 0 and attempt is deep and deep != frozenset(live):
-            continue
-        width = len(used)
-        return {i: Fraction(point[k]) - Fraction(point[width + k]) for k, i in enumerate(used)}
-    return None
+    local = tuple(box[i] if i < len(box) else (-math.inf, math.inf) for i in used)
+    system, room = _system(live, used, local)
+    found = deepest(system, len(used), deadline or Deadline(None), room)
+    if not isinstance(found, Feasible):
+        return None
+    return dict(zip(used, found.point, strict=True))

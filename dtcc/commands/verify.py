@@ -8,8 +8,8 @@ from pathlib import Path
 import typer
 
 from dtcc.policy import load
-from dtcc.review.verify import Verdict, verify
-from dtcc.validate import check_int
+from dtcc.review.verify import PATH_SECONDS, Verdict, verify
+from dtcc.validate import check_int, check_number
 
 __all__ = ["EXIT", "register"]
 
@@ -22,8 +22,8 @@ def _text(result: Verdict, names: list[str]) -> str:
         return (f"holds: proven on all {result.paths} paths for every observation within "
                 "the enforced bounds (exact rational LP, float rounding covered)")
     if result.verdict == "unknown":
-        return (f"unknown: {result.undecided} of {result.paths} paths not decided (tests the "
-                f"LP cannot read); no counterexample in {result.searched} searched "
+        return (f"unknown: {result.undecided} of {result.paths} paths not decided "
+                f"({_why(result)}); no counterexample in {result.searched} searched "
                 "observations — not a proof")
     assert result.counterexample is not None
     shown = ", ".join(f"{n} = {v!r}" for n, v in zip(names, result.counterexample, strict=True))
@@ -36,6 +36,14 @@ def _text(result: Verdict, names: list[str]) -> str:
     return "\n".join(lines)
 
 
+def _why(result: Verdict) -> str:
+    """Why paths were left undecided: over the time limit, or tests the LP cannot read."""
+    late = result.timed_out
+    rest = result.undecided - late
+    parts = [f"{late} over the --timeout of {result.timeout:g} s"] if late else []
+    return "; ".join(parts + ([f"{rest} with tests the LP cannot read"] if rest else []))
+
+
 def _verify(
     policy_path: Path = typer.Argument(..., metavar="POLICY", help="A *.policy.json file."),
     assume: list[str] = typer.Option([], "--assume", help="A condition on the raw inputs, "
@@ -45,6 +53,8 @@ def _verify(
     search: int = typer.Option(2000, "--search", help="Observations the fallback search "
                                "may try on paths the LP cannot decide."),
     seed: int = typer.Option(0, "--seed", help="Seed of the fallback search."),
+    timeout: float = typer.Option(PATH_SECONDS, "--timeout", help="Seconds the proof of one "
+                                  "path may take; a path over it is undecided (unknown)."),
     scaled: bool = typer.Option(False, "--scaled", help="The assumptions read the feature "
                                 "stage's outputs (e.g. min-max scaled inputs), not raw ones."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
@@ -52,8 +62,10 @@ def _verify(
     """Prove (exit 0), refute with a confirmed counterexample (1), or say unknown (3)."""
     check_int("--search", search, 0)
     check_int("--seed", seed, 0)
+    check_number("--timeout", timeout, 0.0)
     policy = load(policy_path)
-    result = verify(policy, assume, expect, search=search, seed=seed, scaled=scaled)
+    result = verify(policy, assume, expect, search=search, seed=seed, scaled=scaled,
+                    timeout=timeout)
     if as_json:
         typer.echo(json.dumps(result.to_json(), allow_nan=False))
     else:

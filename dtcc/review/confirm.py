@@ -3,7 +3,9 @@
 A counterexample is only reported once the code a user would deploy agrees with it: the
 emitted module runs in a fresh ``python -I -S`` (standard library only) and the emitted C
 is built with gcc's strict C99 flags; observations travel as hex floats, so no decimal
-rounding sits between the reviewer's number and the code's.
+rounding sits between the reviewer's number and the code's. :func:`confirmed` requires the
+three answers to be equal (C only where a compiler exists) and refuses the counterexample
+otherwise: a reviewer must never be shown an answer the deployed code does not give.
 """
 
 from __future__ import annotations
@@ -12,14 +14,15 @@ import shutil
 import subprocess
 import sys
 import tempfile
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from dtcc.emit import render
+from dtcc.errors import DtccError
 from dtcc.ir.execute import act
 from dtcc.policy import Policy
 
-__all__ = ["answers", "canonical"]
+__all__ = ["Disagreement", "agreed", "answers", "canonical", "confirmed"]
 
 _PY = """
 import runpy, sys
@@ -102,3 +105,37 @@ def answers(policy: Policy, observation: Sequence[float]) -> dict[str, str | Non
         c = _c_answer(policy, text, tmp)
     reference = canonical(act(resolve(policy), [float(v) for v in observation]))
     return {"interpreter": reference, "python": python, "c": c}
+
+
+class Disagreement(DtccError):
+    """The interpreter, the emitted Python and the emitted C answer differently somewhere."""
+
+
+def agreed(found: Mapping[str, str | None],
+           observation: Sequence[float]) -> dict[str, str | None]:
+    """``found`` when every answer that ran equals the interpreter's.
+
+    ``None`` stands for a form that could not run (C without a compiler) and is said so.
+
+    Raises:
+        Disagreement: two answers differ; the message shows all three.
+    """
+    reference = found.get("interpreter")
+    ran = [value for value in found.values() if value is not None]
+    if reference is None or any(value != reference for value in ran):
+        shown = ", ".join(f"{form} {value if value is not None else '(not run)'}"
+                          for form, value in found.items())
+        point = ", ".join(float.hex(float(v)) for v in observation)
+        raise Disagreement("verify", f"the deployed forms disagree at ({point}): {shown}; "
+                                     "no counterexample is reported (a dtcc bug: please "
+                                     "report it with the policy)")
+    return dict(found)
+
+
+def confirmed(policy: Policy, observation: Sequence[float]) -> dict[str, str | None]:
+    """:func:`answers`, required to agree (see :func:`agreed`).
+
+    Raises:
+        Disagreement: the interpreter, the emitted Python and the emitted C differ.
+    """
+    return agreed(answers(policy, observation), observation)

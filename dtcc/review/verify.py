@@ -12,6 +12,13 @@ running the policy on that double observation confirms it. Tests the LP cannot r
 (non-linear, or unbounded rounding) leave a path undecided; a seeded, bounded random search
 then looks for a concrete counterexample, and without one the verdict is **unknown**: a
 proof is never claimed without one.
+
+Each path's proof has a time limit (``timeout``, :data:`PATH_SECONDS` by default); a path
+that runs over it is undecided like a non-linear one, and counted in ``timed_out``. The
+rows reach the LP in one canonical order, so the verdict, the counterexample and the JSON
+are the same under any ``PYTHONHASHSEED``. A counterexample is reported only once the
+interpreter, the emitted Python and the emitted C give the same answer there
+(``confirm.confirmed``); a disagreement is an error, never a verdict.
 """
 
 from __future__ import annotations
@@ -29,15 +36,18 @@ from dtcc.ir.interpret import test as holds_at
 from dtcc.ir.nodes import Compare, Const, Leaf
 from dtcc.ir.walk import expr_vars
 from dtcc.passes.deadcode import NEGATION, feasible, learn, tighten, witness
+from dtcc.passes.exact_lp import Deadline, Timeout
 from dtcc.passes.linear import Constraint
 from dtcc.policy import Policy
 from dtcc.review.conditions import Expectation, parse_assumption, parse_expectation
-from dtcc.review.confirm import answers
+from dtcc.review.confirm import confirmed
 from dtcc.review.subject import Step, Subject, paths, subject, substitute
 
-__all__ = ["Verdict", "verify"]
+__all__ = ["PATH_SECONDS", "Verdict", "verify"]
 
 Box = tuple[tuple[float, float], ...]
+PATH_SECONDS = 5.0
+"""Default time for the proof of one path (``dtcc verify --timeout``)."""
 
 
 @dataclass(frozen=True)
@@ -53,6 +63,8 @@ class Verdict:
     undecided: int = 0
     searched: int = 0
     box: Box = field(default=())
+    timed_out: int = 0
+    timeout: float | None = PATH_SECONDS
 
     def to_json(self) -> dict[str, Any]:
         """Plain JSON data (infinite bounds as null)."""
@@ -69,7 +81,8 @@ def _finite(value: float) -> float | None:
 
 def verify(policy: Policy, assume: Sequence[str], expect: str, *, search: int = 2000,
            seed: int = 0, confirm: bool = True,
-           box: Sequence[tuple[float, float]] | None = None, scaled: bool = False) -> Verdict:
+           box: Sequence[tuple[float, float]] | None = None, scaled: bool = False,
+           timeout: float | None = PATH_SECONDS) -> Verdict:
     """Decide ``expect`` for every observation in the enforced box satisfying ``assume``.
 
     Args:
@@ -82,9 +95,12 @@ def verify(policy: Policy, assume: Sequence[str], expect: str, *, search: int = 
         box: bounds of the raw inputs to prove within (default: the task's enforced ones).
         scaled: the assumptions read the feature stage's outputs (min-max scaled inputs),
             not the raw observation.
+        timeout: seconds the proof of one path may take (``None``: no limit); a path over
+            it is undecided.
 
     Raises:
         DtccError: an assumption or the expectation does not parse for this policy.
+        Disagreement: the deployed forms answer differently at a counterexample.
     """
     view = subject(policy, box)
     conditions = [parse_assumption(text, view.program) for text in assume]
@@ -97,29 +113,47 @@ def verify(policy: Policy, assume: Sequence[str], expect: str, *, search: int = 
     for test in conditions:
         assumed = tighten(assumed, test, test.op)
     leaves = list(paths(view.program.tree, view.raw_tree))
-    undecided = 0
+    undecided = timed_out = 0
     for leaf, steps in leaves:
         if expectation.holds(leaf):
             continue
-        region = assumed
-        for step in steps:
-            region = tighten(region, step.raw, step.raw.op if step.taken else
-                             NEGATION[step.raw.op])
-        given = [row for test in conditions for row in learn(test, test.op, region)]
-        rows = _path_rows(steps, region)
-        if rows is None or not feasible([*rows, *given], region):
+        try:
+            found = _path(view, assumed, steps, conditions, expectation, Deadline(timeout))
+        except Timeout:
+            undecided, timed_out = undecided + 1, timed_out + 1
             continue
-        found = _confirm_point(view, region, [*rows, *given], conditions, expectation)
+        if found is True:
+            continue
         if found is not None:
-            return _fails(view, found, len(leaves), confirm)
+            return _fails(view, found, len(leaves), confirm, timeout=timeout)
         undecided += 1
     if not undecided:
-        return Verdict("holds", len(leaves), box=view.box)
+        return Verdict("holds", len(leaves), box=view.box, timeout=timeout)
     rng = np.random.default_rng(seed)
     for obs in _samples(view, conditions, rng, search):
         if _violates(view, obs, conditions, expectation):
-            return _fails(view, obs, len(leaves), confirm, undecided, search)
-    return Verdict("unknown", len(leaves), undecided=undecided, searched=search, box=view.box)
+            return _fails(view, obs, len(leaves), confirm, undecided, search, timed_out,
+                          timeout)
+    return Verdict("unknown", len(leaves), undecided=undecided, searched=search, box=view.box,
+                   timed_out=timed_out, timeout=timeout)
+
+
+def _path(view: Subject, assumed: Box, steps: Sequence[Step], conditions: Sequence[Compare],
+          expectation: Expectation, deadline: Deadline) -> tuple[float, ...] | Literal[True] | None:
+    """One offending leaf: True when proven unreachable, a confirmed observation, or None.
+
+    Raises:
+        Timeout: the proof did not finish before ``deadline``.
+    """
+    region = assumed
+    for step in steps:
+        region = tighten(region, step.raw, step.raw.op if step.taken else
+                         NEGATION[step.raw.op])
+    given = [row for test in conditions for row in learn(test, test.op, region)]
+    rows = _path_rows(steps, region)
+    if rows is None or not feasible([*rows, *given], region, deadline):
+        return True
+    return _confirm_point(view, region, [*rows, *given], conditions, expectation, deadline)
 
 
 def _path_rows(steps: Sequence[Step], box: Box) -> list[Constraint] | None:
@@ -145,10 +179,10 @@ def _violates(view: Subject, obs: Sequence[float], conditions: Sequence[Compare]
 
 
 def _confirm_point(view: Subject, region: Box, rows: Sequence[Constraint],
-                   conditions: Sequence[Compare],
-                   expectation: Expectation) -> tuple[float, ...] | None:
+                   conditions: Sequence[Compare], expectation: Expectation,
+                   deadline: Deadline) -> tuple[float, ...] | None:
     """A double observation in the rows' region that really breaks the expectation."""
-    point = witness(rows, region)
+    point = witness(rows, region, deadline)
     if point is None:
         return None
     centre = _rounded(point, region)
@@ -203,8 +237,10 @@ def _samples(view: Subject, conditions: Sequence[Compare], rng: np.random.Genera
 
 
 def _fails(view: Subject, obs: tuple[float, ...], n_paths: int, confirm: bool,
-           undecided: int = 0, searched: int = 0) -> Verdict:
+           undecided: int = 0, searched: int = 0, timed_out: int = 0,
+           timeout: float | None = PATH_SECONDS) -> Verdict:
+    """The verdict for a counterexample, once the deployed forms agree on it (if asked)."""
     leaf: Leaf = view.leaf(obs)
-    checked = answers(view.policy, obs) if confirm else None
+    checked = confirmed(view.policy, obs) if confirm else None
     return Verdict("fails", n_paths, obs, leaf.id, view.answer(leaf.output), checked,
-                   undecided, searched, view.box)
+                   undecided, searched, view.box, timed_out, timeout)

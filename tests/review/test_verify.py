@@ -130,7 +130,7 @@ def test_lp_verdicts_match_dense_sampling_on_random_trees() -> None:
 def test_the_cross_check_fails_when_the_lp_is_wrong(monkeypatch: pytest.MonkeyPatch) -> None:
     # An LP that calls every region infeasible proves everything: the cross-check must see it.
     monkeypatch.setattr(importlib.import_module("dtcc.review.verify"), "feasible",
-                        lambda rows, box: False)
+                        lambda rows, box, deadline=None: False)
     seen, wrong = cross_check(30, seed=1)
     assert wrong and seen["holds"] == 30
 

@@ -23,11 +23,11 @@ import numpy as np
 from results_io import add_write_flag, save
 
 from dtcc.grammar import load
-from dtcc.marl.evaluate import TeamEvaluator, TeamJob
-from dtcc.marl.features import battlefield_features
-from dtcc.marl.iql import IQLParams
-from dtcc.marl.task import get_task
+from dtcc.kinds.team.evaluate import TeamEvaluator, TeamJob
+from dtcc.kinds.team.iql import IQLParams
 from dtcc.resources import grammar_path
+from dtcc.tasks.battlefield import get_task
+from dtcc.tasks.battlefield_features import battlefield_features
 
 CLOCK = time.process_time
 

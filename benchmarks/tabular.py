@@ -35,13 +35,13 @@ from dtcc.emit import resolve  # noqa: E402
 from dtcc.ir.execute import act  # noqa: E402
 from dtcc.ir.nodes import Action, Compare, Const, Leaf, Split, Tree, Var  # noqa: E402
 from dtcc.ir.walk import depth, leaves, number_leaves  # noqa: E402
+from dtcc.kinds.tabular import evolve_tabular  # noqa: E402
+from dtcc.kinds.tabular.problem import prepare  # noqa: E402
+from dtcc.kinds.tabular.run import resolve_config  # noqa: E402
+from dtcc.kinds.tabular.vector import leaf_ids, predict  # noqa: E402
 from dtcc.metrics import complexity  # noqa: E402
 from dtcc.passes import merge  # noqa: E402
 from dtcc.policy import load  # noqa: E402
-from dtcc.tabular import evolve_tabular  # noqa: E402
-from dtcc.tabular.problem import prepare  # noqa: E402
-from dtcc.tabular.run import resolve_config  # noqa: E402
-from dtcc.tabular.vector import leaf_ids, predict  # noqa: E402
 
 DATASETS = ("breast_cancer", "wine", "iris")
 

@@ -18,12 +18,12 @@ import time
 import numpy as np
 from results_io import add_write_flag, save
 
-from dtcc.vision.behaviour import representatives, tree_behaviour, vision_behaviour
-from dtcc.vision.cmaes import KernelCMA
-from dtcc.vision.config import from_dict
-from dtcc.vision.gp import TreeGP
-from dtcc.vision.run import _CMA, _GP, _SAMPLES, gp_params, record_frames, rng
-from dtcc.vision.stage import VisionStage, quantise
+from dtcc.kinds.vision.behaviour import representatives, tree_behaviour, vision_behaviour
+from dtcc.kinds.vision.cmaes import KernelCMA
+from dtcc.kinds.vision.config import from_dict
+from dtcc.kinds.vision.gp import TreeGP
+from dtcc.kinds.vision.run import _CMA, _GP, _SAMPLES, gp_params, record_frames, rng
+from dtcc.kinds.vision.stage import VisionStage, quantise
 
 GAMES = ("PongNoFrameskip-v4", "BowlingNoFrameskip-v4", "BoxingNoFrameskip-v4")
 

@@ -27,10 +27,10 @@ from typing import Any
 import numpy as np
 from results_io import add_write_flag, save
 
-from dtcc.vision.atari import atari_task, make_env, reset_episode
-from dtcc.vision.evaluate import pipeline_act
-from dtcc.vision.gp import GPParams, random_tree
-from dtcc.vision.stage import VisionStage, quantise
+from dtcc.kinds.vision.evaluate import pipeline_act
+from dtcc.kinds.vision.gp import GPParams, random_tree
+from dtcc.kinds.vision.stage import VisionStage, quantise
+from dtcc.tasks.atari import atari_task, make_env, reset_episode
 
 GAMES = ("PongNoFrameskip-v4", "BowlingNoFrameskip-v4", "BoxingNoFrameskip-v4")
 CLOCK = time.process_time

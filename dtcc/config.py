@@ -21,10 +21,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
-from dtcc.coevo.params import CoevoParams
 from dtcc.errors import ConfigError
 from dtcc.ge import GEParams
 from dtcc.rl import QParams
+from dtcc.rl.coevo_params import CoevoParams
 from dtcc.validate import check_choice, check_int, check_number
 
 __all__ = [
@@ -309,20 +309,34 @@ def _toml_string(text: str) -> str:
     return '"' + "".join(out) + '"'
 
 
+def dump_sections(sections: dict[str, Any]) -> str:
+    """Dataclass sections as TOML tables, every set field written (None fields are not).
+
+    Every kind's ``config.toml`` and fingerprint are written by this one function.
+    """
+    lines: list[str] = []
+    for name, section in sections.items():
+        if section is not None:
+            lines += [f"[{name}]", *section_lines(section), ""]
+    return "\n".join(lines)
+
+
+def section_lines(section: Any) -> list[str]:
+    """A dataclass's set fields as ``key = value`` TOML lines."""
+    return [f"{f.name} = {_toml_value(getattr(section, f.name))}"
+            for f in dataclasses.fields(section)
+            if f.init and getattr(section, f.name) is not None]
+
+
 def dump_toml(config: RunConfig) -> str:
     """The resolved configuration as TOML (every field, defaults included)."""
-    lines: list[str] = []
-    for name in (*_SECTIONS, *_OPTIONAL):
-        section = getattr(config, name)
-        if section is None:
-            continue
-        lines.append(f"[{name}]")
-        for f in dataclasses.fields(section):
-            value = getattr(section, f.name)
-            if f.init and value is not None:
-                lines.append(f"{f.name} = {_toml_value(value)}")
-        lines.append("")
-    return "\n".join(lines)
+    return dump_sections({name: getattr(config, name) for name in (*_SECTIONS, *_OPTIONAL)})
+
+
+build_section = _build
+"""A validated dataclass from a TOML table (errors name ``where`` and the key)."""
+toml_value = _toml_value
+"""A Python value as TOML text."""
 
 
 def task_kind(path: str | Path) -> str | None:

@@ -19,7 +19,7 @@ from typing import Any
 from dtcc import policy_schema as schema
 from dtcc.artifacts import write_json
 from dtcc.errors import DtccError, PolicyError
-from dtcc.ir.features import stage_for
+from dtcc.ir.features import STAGES, stage_for
 from dtcc.ir.jsonio import from_json, to_json
 from dtcc.ir.nodes import Action, Leaf, Slot
 from dtcc.ir.program import Features, InputSpec, Outputs, Program
@@ -51,8 +51,14 @@ class Policy:
     metrics: dict[str, Any] = field(default_factory=dict)
     provenance: dict[str, Any] = field(default_factory=dict)
     stage: dict[str, Any] | None = None
-    """A parameterised stage before the tree (a vision pipeline's kernels), schema-checked
-    JSON data; None for the policies whose ``task.features`` stage says it all."""
+    """The parameters of a parameterised feature stage that reads the raw observation (a
+    vision pipeline's kernels: ``{"kind": "vision", ...}``), checked by the registered
+    stage of that kind; None for the policies whose ``task.features`` stage says it all."""
+
+    @property
+    def stage_kind(self) -> str:
+        """The registered feature stage between the raw observation and the tree."""
+        return str(self.stage["kind"]) if self.stage is not None else self.program.features.kind
 
     def save(self, path: str | os.PathLike[str]) -> Path:
         """Write the policy atomically as ``dtcc.policy/1`` JSON.
@@ -181,8 +187,12 @@ def _read_program(source: str, doc: dict[str, Any]) -> Program:
                       task_id=task.get("id", ""), task_kind=task.get("kind", "gymnasium"))
     try:
         typecheck(tree, program.signature)
-        # Registered stages only, checked on these inputs (min-max needs finite bounds).
-        stage_for(program.features.kind, program.inputs)
+        # Registered stages only, checked on these inputs (min-max needs finite bounds); a
+        # parameterised stage (``stage``) is checked with its parameters, below.
+        if doc.get("stage") is None:
+            if program.features.kind not in STAGES:
+                import dtcc.tasks.stages  # noqa: F401  # the task stages, registered
+            stage_for(program.features.kind, program.inputs)
     except DtccError as exc:
         raise _fail(source, exc.where, exc.what) from exc
     _check_known_task(source, program)
@@ -268,16 +278,16 @@ def loads(text: str, source: str = "<policy>") -> Policy:
 
 
 def _check_stage(source: str, stage: dict[str, Any], program: Program) -> None:
-    """A vision stage of k kernels feeds 2k inputs; each kernel holds 5 x 5 x 3 integers."""
-    taps = schema.VISION_TAPS
-    for i, kernel in enumerate(stage["kernels"]):
-        if len(kernel) != taps:
-            raise _fail(source, f"stage.kernels[{i}]", f"holds {len(kernel)} integers, not "
-                                                       f"{taps} (5 x 5 x 3)")
-    if len(program.inputs) != 2 * len(stage["kernels"]):
-        raise _fail(source, "task.inputs", f"declares {len(program.inputs)} inputs but "
-                                           f"{len(stage['kernels'])} kernels give "
-                                           f"{2 * len(stage['kernels'])} coordinates")
+    """The registered stage of ``stage["kind"]`` checks its parameters against the inputs."""
+    import dtcc.tasks.stages  # noqa: F401  # registers the task stages (vision, battlefield)
+
+    if program.features.kind != "identity":
+        raise _fail(source, "task.features", f"must be identity under a {stage['kind']} stage "
+                                             f"(the tree reads the stage's outputs)")
+    try:
+        stage_for(str(stage["kind"]), program.inputs, stage)
+    except DtccError as exc:
+        raise _fail(source, exc.where, exc.what) from exc
 
 
 def load(path: str | os.PathLike[str]) -> Policy:

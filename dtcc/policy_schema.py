@@ -28,7 +28,7 @@ from typing import Any, Final
 from dtcc.errors import PolicyError
 from dtcc.validate import check_int, check_number
 
-__all__ = ["DOCUMENT", "FORMAT", "VISION_TAPS", "check", "parse"]
+__all__ = ["DOCUMENT", "FORMAT", "StageData", "check", "parse"]
 
 FORMAT: Final = "dtcc.policy/1"
 
@@ -274,17 +274,31 @@ _PROVENANCE = Object({
     "command": Text(null=True), "rounded": ListOf(_ROUNDED, null=True),
 })
 
-# A vision pipeline's feature stage (``dtcc.vision.stage``): kernel integers q, weight q/scale.
-VISION_TAPS: Final = 5 * 5 * 3
-_STAGE = Object({
-    "kind": Text(choices=("vision",)), "crop_top": Integer(0, 200), "size": Integer(5, 512),
-    "scale": Integer(4096, 4096),
-    "kernels": ListOf(ListOf(Integer(-32768, 32768), nonempty=True), nonempty=True),
-}, required=("kind", "kernels"), null=True)
+
+@dataclass(frozen=True)
+class StageData(Field):
+    """A parameterised feature stage's parameters: ``{"kind": <stage>, ...}``.
+
+    Which keys a stage takes, and their types and ranges, are the registered stage's
+    (``dtcc.ir.features``: its ``check`` reads them); here only ``kind`` is an identifier and
+    every other value plain JSON, its numbers finite and its strings encodable.
+    """
+
+    null: bool = field(default=False)
+
+    def check(self, value: Any, where: str) -> None:
+        """An object naming its stage; the rest walked like a tree's data."""
+        if not isinstance(value, dict):
+            raise _fail(where, f"expected an object, got {_kind(value)}")
+        if "kind" not in value:
+            raise _fail(where, "missing key 'kind'")
+        Text(identifier=True)(value["kind"], f"{where}.kind")
+        TreeData()(value, where)
+
 
 DOCUMENT: Final = Object({
     "format": Literal(FORMAT), "task": _TASK, "tree": TreeData(), "leaves": LeafTable(_LEAF),
-    "metrics": _METRICS, "provenance": _PROVENANCE, "stage": _STAGE,
+    "metrics": _METRICS, "provenance": _PROVENANCE, "stage": StageData(null=True),
 }, required=("format", "task", "tree"))
 """Every field of ``dtcc.policy/1`` with its type and range (shape in ``DESIGN.md``)."""
 

@@ -86,7 +86,7 @@ ConfigMaker = Callable[..., Path]
 def resume_extends_exactly(make_config: ConfigMaker, tmp_path: Path) -> bool:
     """Run 4 generations whole, and 2 then resumed to 4; whether the states are equal."""
     from dtcc.config import load
-    from dtcc.evolve import evolve
+    from dtcc.kinds.registry import evolve
     from dtcc.run import RunDir
 
     whole = load(make_config(tmp_path, generations=4, out="whole"))

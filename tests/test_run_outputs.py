@@ -50,7 +50,7 @@ def test_evolve_writes_simplified_policy_and_code(tmp_path: Path) -> None:
 
 
 def test_provenance_names_a_shipped_grammar_by_file_name(tmp_path: Path) -> None:
-    from dtcc.finish import grammar_label
+    from dtcc.kinds.outputs import grammar_label
     from dtcc.resources import grammar_path
 
     shipped = grammar_path("cartpole_orthogonal.bnf")

@@ -1,7 +1,8 @@
 """``dtcc compile POLICY --target python|c|markdown``: a policy file to deployable files.
 
 Everything is rendered in memory first and only then written, each file atomically, so a
-bad name, target or policy leaves the output directory exactly as it was.
+bad name, target or policy leaves the output directory exactly as it was. The artefact's
+kind (found in the registry) renders it; this module names no kind.
 """
 
 from __future__ import annotations
@@ -26,21 +27,10 @@ def compile_policy(policy_path: Path, target: str, out_dir: Path, name: str) -> 
         DtccError: unreadable or invalid policy, unknown target, bad name, or an output
             directory that cannot be created or written.
     """
-    from dtcc.emit import render
-    from dtcc.marl.files import is_team_file
-    from dtcc.policy import load
+    from dtcc.kinds.registry import kind_for_artifact
 
-    if is_team_file(policy_path):
-        from dtcc.marl.cli import compile_team
-
-        return compile_team(policy_path, target, out_dir, name)
-    policy = load(policy_path)
-    if policy.stage is not None:  # a vision pipeline: its stage is emitted with the tree
-        from dtcc.vision.cli import render_pipeline
-
-        files = render_pipeline(policy, target, name)
-    else:
-        files = render(policy, target, name)
+    kind, artifact = kind_for_artifact(policy_path)
+    files = kind.render(artifact, target, name)
     ensure_writable_dir(out_dir)
     return [write_text(out_dir / file_name, files[file_name]) for file_name in sorted(files)]
 
@@ -50,8 +40,8 @@ def register(app: typer.Typer) -> None:
 
     @app.command("compile")
     def compile_command(
-        policy: Annotated[Path, typer.Argument(metavar="POLICY",
-                                                   help="The *.policy.json file to compile.")],
+        policy: Annotated[Path, typer.Argument(
+            metavar="POLICY", help="The *.policy.json or *.team.json file to compile.")],
         target: Annotated[str, typer.Option("--target", "-t",
                                             help="python, c or markdown (the rule sheet).")],
         out_dir: Annotated[Path, typer.Option(

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import typer
 
-from dtcc.policy import load
+from dtcc.kinds.registry import review_policy
 from dtcc.review.explain import Explanation, explain
 
 __all__ = ["register", "text"]
@@ -32,7 +32,7 @@ def _explain(
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
 ) -> None:
     """The path an observation takes, in words, and the one-input changes that flip it."""
-    result = explain(load(policy_path), observation)
+    result = explain(review_policy(policy_path), observation)
     if as_json:
         typer.echo(json.dumps(result.to_json(), allow_nan=False, ensure_ascii=False))
     else:

@@ -60,13 +60,11 @@ def _load(policy: Path | None, expr: str | None) -> tuple[Tree, Sequence[str] | 
     """The tree to show and the task's input names (``None`` for DSL text: ``x[i]``)."""
     if (policy is None) == (expr is None):
         raise DtccError("inspect", "give either a POLICY file or --expr TEXT")
-    if expr is not None:
-        return parse(expr), None
-    try:
-        from dtcc.policy import load
-    except ImportError as exc:  # the policy layer is optional while it is being built
-        raise DtccError("inspect", f"policy files are not supported here ({exc})") from None
-    loaded = load(str(policy))
+    if expr is not None or policy is None:
+        return parse(expr or ""), None
+    from dtcc.kinds.registry import review_policy
+
+    loaded = review_policy(policy)
     return loaded.program.tree, tuple(spec.name for spec in loaded.program.inputs)
 
 

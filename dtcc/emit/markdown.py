@@ -16,15 +16,18 @@ from pathlib import Path
 from typing import Any, Final
 
 from dtcc.emit.common import DASH, action_names, environment, metric_rows, stage_code, version
+from dtcc.emit.deploy import Deployment, Member
 from dtcc.emit.names import check_identifier, one_line, visible
 from dtcc.emit.prose import Phrase, describe, number, symbols
-from dtcc.ir.nodes import Action, Compare, Leaf, Output, Slot, Split, Tree, Value
+from dtcc.ir.nodes import Action, Compare, Const, Leaf, Output, Slot, Split, Tree, Value, Var
 from dtcc.ir.printers import format_float
 from dtcc.ir.program import Program
+from dtcc.ir.text import compare_to_text
 from dtcc.ir.walk import leaves, splits
+from dtcc.metrics import complexity
 from dtcc.policy import LeafStats, Policy
 
-__all__ = ["emit_markdown", "md", "mermaid_label"]
+__all__ = ["emit_markdown", "emit_staged_markdown", "md", "mermaid_label"]
 
 _KIND_WORDS: Final = {"discrete": "discrete-action", "continuous": "continuous-action",
                       "classes": "classification", "regression": "regression"}
@@ -282,3 +285,85 @@ def emit_markdown(policy: Policy, program: Program, name: str) -> dict[str, str]
     }
     text = environment().get_template("markdown/rulesheet.md.j2").render(**context)
     return {f"{name}.md": text}
+
+
+# --- a stage with templates of its own: a vision pipeline, a team ---------------------------
+
+
+def _phrase(test: Compare, program: Program, binary: frozenset[int]) -> str:
+    """A test in words: a 0/1 input's ``x < c`` (0 < c <= 1) reads "no <label>"."""
+    if isinstance(test.left, Var) and isinstance(test.right, Const) and test.op == "<" and \
+            test.left.index in binary and 0.0 < test.right.value <= 1.0:
+        spec = program.inputs[test.left.index]
+        return f"no {md(spec.label or spec.name)}"
+    return _code(compare_to_text(test, [s.name for s in program.inputs]))
+
+
+def _words(member: Member, binary: frozenset[int]) -> list[str]:
+    """The tree as nested if/otherwise bullets, iteratively (deep trees)."""
+    program = member.policy.program
+    names = action_names(program)
+    lines: list[str] = []
+    stack: list[str | tuple[Tree, int]] = [(program.tree, 0)]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, str):
+            lines.append(item)
+            continue
+        node, level = item
+        pad = "  " * level
+        match node:
+            case Leaf(output=Action(k=k)):
+                lines.append(f"{pad}- do **{md(names[k])}** (action {k}), leaf {node.id}")
+            case Split(test=test, then=then, other=other):
+                lines.append(f"{pad}- if {_phrase(test, program, binary)}:")
+                stack.extend([(other, level + 1), f"{pad}- otherwise:", (then, level + 1)])
+            case _:
+                raise TypeError(f"not a resolved tree node: {type(node).__name__}")
+    return lines
+
+
+def _leaf_table(member: Member) -> list[str]:
+    program = member.policy.program
+    names = action_names(program)
+    rows = ["| leaf | action | coverage |", "|---|---|---|"]
+    for leaf in leaves(program.tree):
+        stats = member.policy.leaves.get(leaf.id)
+        share = DASH if stats is None or stats.coverage is None else \
+            f"{100 * stats.coverage:.1f} %"
+        action = md(names[leaf.output.k]) if isinstance(leaf.output, Action) else DASH
+        rows.append(f"| {leaf.id} | {action} | {share} |")
+    return rows
+
+
+def emit_staged_markdown(deployment: Deployment, name: str) -> dict[str, str]:
+    """The rule sheet of a deployment whose stage has templates of its own, ``{name}.md``.
+
+    Raises:
+        DtccError: ``name`` is not an identifier, or the stage cannot run on the trees.
+    """
+    check_identifier(name, "--name", frozenset(), "Markdown")
+    block = deployment.block()
+    stage = deployment.feature_stage()
+    lines = [f"# {md(name)}: {md(deployment.title)}", "",
+             f"Compiled by dtcc {version()} from {deployment.source}. {block.sheet_intro}", ""]
+    rows = list(deployment.metric_rows)
+    if not deployment.team:
+        tree = deployment.members[0].policy.program.tree
+        rows.append(("complexity M of the tree", f"{round(complexity(tree), 2)}"))
+    if rows:
+        lines += ["| figure | value |", "|---|---|",
+                  *(f"| {md(label)} | {md(value)} |" for label, value in rows), ""]
+    for member in deployment.members:
+        program = member.policy.program
+        if deployment.team:
+            lines += [f"## {md(member.name)}", ""]
+            if member.role:
+                lines += [f"Role: {md(member.role)}.", ""]
+            lines += [f"Complexity M of its tree: {round(complexity(program.tree), 2)}.", ""]
+        else:
+            lines += stage.sheet(program.tree, program.task_id, deployment.params)
+            lines += ["## The decision tree in words", "",
+                      *(f"- `{s.name}`: {md(s.label)}" for s in program.inputs), ""]
+        lines += [*_words(member, block.binary), "", *_leaf_table(member), ""]
+    return {f"{name}.md": "\n".join(lines)}

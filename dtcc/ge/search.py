@@ -15,10 +15,9 @@ Typical loop (fresh or resumed; generator ``g`` breeds generation ``g``, 0 = ini
 
     seeds = np.random.SeedSequence(seed).spawn(n_g + 1)
     ge = GrammaticalEvolution.from_state(params, saved) if saved else GrammaticalEvolution(params)
-    if ge.awaiting_fitness:                      # checkpointed between ask and tell
-        ge.tell([evaluate(x) for x in ge.pending()])
     while ge.next_rng_index <= n_g:
-        genotypes = ge.ask(np.random.default_rng(seeds[ge.next_rng_index]))
+        # asked(): the untold genotypes of a checkpoint taken between ask and tell, else ask
+        genotypes = ge.asked(np.random.default_rng(seeds[ge.next_rng_index]))
         ge.tell([evaluate(x) for x in genotypes])
         save(ge.state())
     genotype, fitness = ge.best()
@@ -217,6 +216,34 @@ class GrammaticalEvolution:
             pending = self._mutate(crossed, p.p_m, p.p_c, p.codon_max, rng)
         self._pending = _frozen(pending)
         return list(self._pending)
+
+    def asked(self, rng: np.random.Generator) -> list[Genotype]:
+        """The genotypes awaiting fitness: a resumed checkpoint's untold ones, else an ask.
+
+        A run resumed from a checkpoint written between ``ask`` and ``tell`` must evaluate
+        exactly what was asked then; every caller gets that from here.
+        """
+        return self.pending() if self.awaiting_fitness else self.ask(rng)
+
+    def adopt(self, slot: int, genotype: Sequence[int]) -> None:
+        """Put ``genotype`` in offspring ``slot`` of the pending ask (chapter 6 adoption).
+
+        The team kind copies one population's best into the others' offspring before they
+        are told; the slot keeps its parents, as the thesis' adoption replaces an offspring.
+
+        Raises:
+            RuntimeError: Nothing is pending.
+            ValueError: The genotype's length or codons do not fit these parameters.
+        """
+        if self._pending is None:
+            raise RuntimeError("GE adopt() needs a pending ask")
+        row = np.array(genotype, dtype=np.int64)
+        p = self.params
+        if row.shape != (p.genotype_length,) or row.min() < 0 or row.max() >= p.codon_max:
+            raise ValueError(f"cannot adopt a genotype of shape {row.shape} into this search")
+        pending = self._pending.copy()
+        pending[slot] = row
+        self._pending = _frozen(pending)
 
     def tell(self, fitnesses: Sequence[float] | Fitness) -> None:
         """Record the fitness of the genotypes of the last :meth:`ask`, in the same order.

@@ -10,28 +10,40 @@ every emitter:
   per-step function of the episode loop);
 - ``code``: what the emitters print (``StageCode``): each tree input as an IR expression
   over the raw inputs, which every target prints with its own expression printer, plus the
-  words that explain the stage in comments and on the rule sheet.
+  words that explain the stage in comments and on the rule sheet; or, for a stage that reads
+  the whole raw observation at once (``StageBlock``: the battlefield features, the vision
+  kernels), the stage's own templates and the plain data they lay out.
+
+A stage may be parameterised: the vision stage's kernels are its parameters, carried by the
+artefact (a policy file's ``stage`` object) and handed to every face as ``params`` (JSON
+data the stage checks itself; None for the stages without parameters).
 
 Every face checks the inputs first with ``check``, so the reference, the trainer and the
 emitters accept and refuse exactly the same programs.
+
+The stages of ``identity`` and ``minmax`` are registered here; the task stages
+(``battlefield``, ``vision``) in ``dtcc.tasks.stages``, which every reader of an artefact
+imports (policy loading, the emitters).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
-from typing import Final, Protocol
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Final, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
 from dtcc.errors import DtccError
-from dtcc.ir.nodes import BinOp, Const, Expr, Var
+from dtcc.ir.nodes import BinOp, Const, Expr, Tree, Var
 
-__all__ = ["STAGES", "FeatureStage", "StageCode", "minmax_range_ok", "register", "stage_for"]
+__all__ = ["STAGES", "FeatureStage", "StageBlock", "StageCode", "minmax_range_ok", "register",
+           "stage_for"]
 
 Floats = NDArray[np.float64]
+Params = Mapping[str, Any] | None
 ObservationMap = Callable[[tuple[float, ...]], tuple[float, ...]]
 
 
@@ -46,6 +58,42 @@ class Bounded(Protocol):
 
     @property
     def high(self) -> float: ...
+
+
+@dataclass(frozen=True, slots=True)
+class StageBlock:
+    """A stage the emitters lay out from its own templates: one function of the raw input.
+
+    The templates are ``{template}.py.j2`` (constants and ``features(...)``),
+    ``{template}.h.j2`` (macros and the ``NAME_features`` declaration) and
+    ``{template}.c.j2`` (its definition) under ``templates/``; they see ``context`` plus the
+    emitter's ``name`` and ``prefix``. The strings below tell the layout how to call the
+    stage; ``{prefix}`` in them stands for the C prefix.
+    """
+
+    template: str
+    """Template stem, e.g. ``stages/vision``."""
+    context: Mapping[str, Any]
+    """Plain data (strings, numbers, lists of them) the stage templates read."""
+    python_params: str
+    """Parameters of ``features`` and ``act`` in Python, e.g. ``frame``."""
+    c_params: str
+    """Parameters of ``NAME_features`` (before its output array) and ``NAME_act`` in C."""
+    c_args: str
+    """The same parameters as call arguments."""
+    c_feature: str
+    """Element type of the features array in C (``int``, ``double``)."""
+    c_count: str
+    """Macro suffix counting the features (``N_INPUTS`` or ``N_FEATURES``)."""
+    doc: tuple[str, ...]
+    """Lines that explain the stage in a module's docstring or a C comment."""
+    sheet_intro: str
+    """The rule sheet's paragraph on what the stage reads and what the tree reads."""
+    noun: str = "policy"
+    """What one tree behind this stage is called (``vision pipeline``)."""
+    binary: frozenset[int] = field(default_factory=frozenset)
+    """Tree inputs that are 0/1 indicators (a test ``x < c`` with 0 < c <= 1 reads as "no
+    <label>" / "<label>" on the rule sheet)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -66,6 +114,8 @@ class StageCode:
     """The rule sheet's paragraph explaining the stage (empty: none)."""
     symbol: str = "{}"
     """How the rule sheet writes a derived input, ``{}`` standing for the input's symbol."""
+    block: StageBlock | None = None
+    """Set for a stage laid out by its own templates (then ``derived`` is all None)."""
 
 
 class FeatureStage(Protocol):
@@ -81,20 +131,24 @@ class FeatureStage(Protocol):
         """Whether the stage reads each input's bounds as its working range (task scales)."""
         ...
 
-    def check(self, inputs: Sequence[Bounded]) -> None:
-        """Raise ``DtccError`` naming the input if the stage cannot run on these inputs."""
+    def check(self, inputs: Sequence[Bounded], params: Params = None) -> None:
+        """Raise ``DtccError`` naming the input (or parameter) the stage cannot run on."""
         ...
 
-    def vector(self, inputs: Sequence[Bounded], raw: Floats) -> Floats:
-        """The tree's inputs for a matrix of raw rows (one column per input)."""
+    def vector(self, inputs: Sequence[Bounded], raw: Floats, params: Params = None) -> Floats:
+        """The tree's inputs for a matrix of raw rows (one row per observation)."""
         ...
 
-    def scalar(self, inputs: Sequence[Bounded]) -> ObservationMap:
+    def scalar(self, inputs: Sequence[Bounded], params: Params = None) -> ObservationMap:
         """The reference: a function from one raw observation to the tree's inputs."""
         ...
 
-    def code(self, inputs: Sequence[Bounded]) -> StageCode:
+    def code(self, inputs: Sequence[Bounded], params: Params = None) -> StageCode:
         """What the emitters print for this stage."""
+        ...
+
+    def sheet(self, tree: Tree, task_id: str, params: Params = None) -> tuple[str, ...]:
+        """Rule-sheet lines the stage adds for this tree (images of its parameters, ...)."""
         ...
 
 
@@ -110,8 +164,9 @@ def register(stage: FeatureStage) -> FeatureStage:
     return stage
 
 
-def stage_for(kind: str, inputs: Sequence[Bounded] | None = None) -> FeatureStage:
-    """The stage named ``kind``, checked against ``inputs`` when they are given.
+def stage_for(kind: str, inputs: Sequence[Bounded] | None = None,
+              params: Params = None) -> FeatureStage:
+    """The stage named ``kind``, checked against ``inputs`` (and ``params``) when given.
 
     Raises:
         DtccError: No stage has that name, or the stage cannot run on ``inputs``.
@@ -121,7 +176,7 @@ def stage_for(kind: str, inputs: Sequence[Bounded] | None = None) -> FeatureStag
         raise DtccError("task.features", f"unknown feature stage {kind!r} "
                                          f"(known: {', '.join(sorted(STAGES))})")
     if inputs is not None:
-        stage.check(inputs)
+        stage.check(inputs, params)
     return stage
 
 
@@ -132,20 +187,24 @@ class Identity:
     name: str = "identity"
     uses_scales: bool = False
 
-    def check(self, inputs: Sequence[Bounded]) -> None:
+    def check(self, inputs: Sequence[Bounded], params: Params = None) -> None:
         """Every input is fine as it is."""
 
-    def vector(self, inputs: Sequence[Bounded], raw: Floats) -> Floats:
+    def vector(self, inputs: Sequence[Bounded], raw: Floats, params: Params = None) -> Floats:
         """The rows themselves."""
         return raw
 
-    def scalar(self, inputs: Sequence[Bounded]) -> ObservationMap:
+    def scalar(self, inputs: Sequence[Bounded], params: Params = None) -> ObservationMap:
         """The observation itself."""
         return _same
 
-    def code(self, inputs: Sequence[Bounded]) -> StageCode:
+    def code(self, inputs: Sequence[Bounded], params: Params = None) -> StageCode:
         """Nothing to compute: every tree input is its raw input."""
         return StageCode(tuple(None for _ in inputs))
+
+    def sheet(self, tree: Tree, task_id: str, params: Params = None) -> tuple[str, ...]:
+        """Nothing to show."""
+        return ()
 
 
 def _same(obs: tuple[float, ...]) -> tuple[float, ...]:
@@ -170,7 +229,7 @@ class MinMax:
     name: str = "minmax"
     uses_scales: bool = True
 
-    def check(self, inputs: Sequence[Bounded]) -> None:
+    def check(self, inputs: Sequence[Bounded], params: Params = None) -> None:
         """Refuse an input without a usable range (see ``minmax_range_ok``)."""
         for spec in inputs:
             if not minmax_range_ok(spec.low, spec.high):
@@ -178,7 +237,7 @@ class MinMax:
                                 f"min-max scaling needs finite bounds with low < high and a "
                                 f"finite span, got [{spec.low!r}, {spec.high!r}]")
 
-    def vector(self, inputs: Sequence[Bounded], raw: Floats) -> Floats:
+    def vector(self, inputs: Sequence[Bounded], raw: Floats, params: Params = None) -> Floats:
         """``(x - low) / span`` column by column (IEEE; numpy never raises here)."""
         self.check(inputs)
         low = np.asarray([s.low for s in inputs], dtype=np.float64)
@@ -187,7 +246,7 @@ class MinMax:
             scaled: Floats = (raw - low) / span
         return scaled
 
-    def scalar(self, inputs: Sequence[Bounded]) -> ObservationMap:
+    def scalar(self, inputs: Sequence[Bounded], params: Params = None) -> ObservationMap:
         """``(x - low) / span`` per input; ``span`` is finite and positive, so ``/`` is IEEE."""
         self.check(inputs)
         pairs = tuple((s.low, s.high - s.low) for s in inputs)
@@ -197,7 +256,7 @@ class MinMax:
 
         return minmax
 
-    def code(self, inputs: Sequence[Bounded]) -> StageCode:
+    def code(self, inputs: Sequence[Bounded], params: Params = None) -> StageCode:
         """``(x - low) / span`` per input, the span folded to the double the reference uses."""
         self.check(inputs)
         derived: tuple[Expr | None, ...] = tuple(
@@ -211,6 +270,10 @@ class MinMax:
                        "in [0, 1] within the\nbounds; the rules also give each test in raw "
                        "units.",
             symbol="n({})")
+
+    def sheet(self, tree: Tree, task_id: str, params: Params = None) -> tuple[str, ...]:
+        """The sheet note of ``code`` says it all."""
+        return ()
 
 
 IDENTITY: Final = register(Identity())

@@ -20,7 +20,7 @@ from dtcc.emit import resolve
 from dtcc.ir.execute import act
 from dtcc.plots import new_figure, save_figure
 from dtcc.policy import Policy
-from dtcc.scoring import test_policy
+from dtcc.rl.scoring import test_policy
 from dtcc.tasks import TaskSpec
 
 __all__ = ["Horizon", "NoisePoint", "horizon", "horizon_plot", "noise_curve", "noise_plot",

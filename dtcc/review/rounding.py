@@ -24,7 +24,7 @@ from dtcc.ir.text import compare_to_text
 from dtcc.ir.walk import splits
 from dtcc.policy import Policy
 from dtcc.rl.episodes import episode_seeds
-from dtcc.scoring import TEST_SPAWN_KEY, test_policy
+from dtcc.rl.scoring import TEST_SPAWN_KEY, test_policy
 from dtcc.tasks import TaskSpec
 
 __all__ = ["Change", "Rounding", "round_constants", "round_policy", "significant",

@@ -96,7 +96,7 @@ def subject(policy: Policy, box: Sequence[tuple[float, float]] | None = None) ->
 def _enforced(policy: Policy) -> Box:
     if policy.program.task_kind != "gymnasium":
         return tuple((-math.inf, math.inf) for _ in policy.program.inputs)
-    from dtcc.scoring import policy_task
+    from dtcc.rl.scoring import policy_task
 
     return policy_task(policy, "dtcc review").enforced
 

@@ -1,7 +1,7 @@
 """The run framework: every run kind is a composition of four seams.
 
 * **Search** — ask/tell with a plain-JSON state (``dtcc.ge.GrammaticalEvolution``,
-  ``dtcc.coevo.UMDA``, the tabular population); randomness comes in from the caller.
+  ``dtcc.kinds.continuous.UMDA``, the tabular population); randomness comes in from the caller.
 * **Evaluator** — a picklable job → result, heavy state built once per worker process.
 * **Executor** — ``make_executor`` / ``map_jobs``: this process, local worker processes, or
   a Dask cluster inside ``use_scheduler(Scheduler(address))``.

@@ -109,8 +109,8 @@ def test_a_test_the_dsl_rejects_gives_the_text_and_no_tree() -> None:
 def test_shipped_examples_use_it(tmp_path: Path) -> None:
     """The discrete run kind's mapper takes the direct path for the quick CartPole config."""
     from dtcc.config import load as load_config
-    from dtcc.episodic import Mapper
-    from dtcc.workspace import grammar_for, task_for
+    from dtcc.kinds.episodic import Mapper
+    from dtcc.kinds.workspace import grammar_for, task_for
 
     config = load_config(Path("examples/quick/cartpole.toml"))
     task = task_for(config)

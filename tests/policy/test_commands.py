@@ -14,9 +14,10 @@ from dtcc.errors import PolicyError
 from dtcc.ir import to_text
 from dtcc.ir.nodes import Learned
 from dtcc.ir.walk import leaves
+from dtcc.kinds.tabular.simplify import simplify_table
+from dtcc.passes.simplify import simplify
 from dtcc.policy import load
-from dtcc.scoring import check_fits
-from dtcc.simplify import simplify, simplify_table
+from dtcc.rl.scoring import check_fits
 from dtcc.tasks import get_task
 from tests.policy.helpers import (
     IRIS,

@@ -104,7 +104,7 @@ def test_loader_raises_only_policy_errors(text: str) -> None:
 def test_what_loads_can_be_simplified_by_proof_and_rendered(text: str) -> None:
     """Past the loader: the proven passes and every emitter see only clean data."""
     from dtcc.emit import render
-    from dtcc.simplify import simplify_table
+    from dtcc.kinds.tabular.simplify import simplify_table
 
     try:
         policy = loads(text, "p.json")

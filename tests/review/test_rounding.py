@@ -15,7 +15,7 @@ from dtcc.ir.program import Outputs, Program
 from dtcc.ir.walk import leaves, splits
 from dtcc.policy import LeafStats, Policy, load
 from dtcc.review.rounding import round_constants, significant, visited_states
-from dtcc.scoring import test_policy
+from dtcc.rl.scoring import test_policy
 from dtcc.tasks import get_task
 
 TEXT = ("if theta < -0.0181234567891 then action(0) else "

@@ -21,17 +21,17 @@ from distributed import Client
 
 from dtcc.cli import main
 from dtcc.config import RunConfig, load
-from dtcc.episodic import FitnessWorker, Job
-from dtcc.evolve import evolve
+from dtcc.kinds.episodic import FitnessWorker, Job
+from dtcc.kinds.registry import evolve
+from dtcc.kinds.tabular import evolve_tabular
+from dtcc.kinds.workspace import grammar_for, task_for
 from dtcc.run import Reporter, RunDir, SerialExecutor, map_jobs
 from dtcc.run.dask_executor import DaskExecutor
 from dtcc.run.scheduler import Scheduler, use_scheduler
-from dtcc.tabular import evolve_tabular
-from dtcc.workspace import grammar_for, task_for
-from tests.coevo.test_loop import _config as coevo_config
+from tests.kinds.continuous.test_loop import _config as coevo_config
+from tests.kinds.tabular.test_run import config as breast_cancer
 from tests.run.test_dask_faults import _alive, _descendants
 from tests.runs import final_state, tiny_cartpole
-from tests.tabular.test_run import config as breast_cancer
 
 pytestmark = pytest.mark.e2e
 

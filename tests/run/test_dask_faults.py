@@ -17,7 +17,7 @@ import pytest
 
 from dtcc.cli import main
 from dtcc.config import load
-from dtcc.evolve import evolve
+from dtcc.kinds.registry import evolve
 from dtcc.run import RunDir
 from tests.runs import LONG_RUN, final_state, tiny_cartpole
 

@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 
 from dtcc.config import from_dict
-from dtcc.evolve import evolve
+from dtcc.kinds.registry import evolve
+from dtcc.kinds.tabular import evolve_tabular
 from dtcc.run import RunDir
-from dtcc.tabular import evolve_tabular
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -60,7 +60,8 @@ def test_coevolution_run_improves_on_mountaincar_continuous(tmp_path: Path) -> N
 def test_tabular_run_improves_on_breast_cancer(tmp_path: Path) -> None:
     data = tomllib.loads((EXAMPLES / "tabular_breast_cancer.toml").read_text())
     data["task"]["data"] = str(EXAMPLES / data["task"]["data"])
-    data["search"].update(n_p=20, generations=6)
+    data["search"].update(n_p=20)
+    data["run"].update(generations=6)
     outcome = evolve_tabular(data, tmp_path / "t")
     first, last = _improved(outcome.log, "mean_accuracy")
     assert last > first + 0.02, (first, last)
@@ -69,8 +70,8 @@ def test_tabular_run_improves_on_breast_cancer(tmp_path: Path) -> None:
 def test_the_early_stopping_score_reaches_the_worker() -> None:
     from dataclasses import replace
 
-    from dtcc.episodic import FitnessWorker, Job
     from dtcc.ir import parse
+    from dtcc.kinds.episodic import FitnessWorker, Job
     from dtcc.tasks import get_task
 
     base = from_dict(_gym("CartPole-v1", "cartpole_orthogonal.bnf", Path("unused"),

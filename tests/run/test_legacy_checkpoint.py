@@ -8,9 +8,9 @@ from pathlib import Path
 import pytest
 
 from dtcc.cli import main
-from dtcc.episodic import LOG_COLUMNS
+from dtcc.kinds.episodic import LOG_COLUMNS
+from tests.kinds.tabular.test_run import _tabular_toml
 from tests.runs import final_state, tiny_cartpole
-from tests.tabular.test_run import _tabular_toml
 
 
 def _as_version_1(checkpoint: Path) -> None:
@@ -23,7 +23,7 @@ def _as_version_1(checkpoint: Path) -> None:
 
 def _as_tabular_version_1(checkpoint: Path) -> None:
     data = json.loads(checkpoint.read_text())
-    checkpoint.write_text(json.dumps({"format": "dtcc.tabular.checkpoint/1",
+    checkpoint.write_text(json.dumps({"format": "dtcc.kinds.tabular.checkpoint/1",
                                       "config": data["config"],
                                       "search": data["state"]["search"], "log": data["log"]}))
 

@@ -168,11 +168,11 @@ def test_open_refuses_an_existing_run_without_resume(tmp_path: Path) -> None:
 
 
 def test_every_optimiser_fits_the_search_seam() -> None:
-    from dtcc.coevo import UMDA, CoevoParams
     from dtcc.ge import GEParams, GrammaticalEvolution
+    from dtcc.kinds.continuous import UMDA, CoevoParams
+    from dtcc.kinds.tabular.config import SearchSettings
+    from dtcc.kinds.tabular.search import TableSearch
     from dtcc.run.search import Search
-    from dtcc.tabular.config import SearchSettings
-    from dtcc.tabular.search import TableSearch
 
     for search in (GrammaticalEvolution(GEParams()), UMDA(CoevoParams(), ((-1.0, 1.0),)),
                    TableSearch(SearchSettings(), multi=False)):

@@ -9,8 +9,8 @@ from dtcc.cli import main
 from dtcc.ir import interpret, parse
 from dtcc.ir.program import Features, InputSpec, Outputs, Program
 from dtcc.ir.walk import leaves
+from dtcc.passes.simplify import proof_bounds, simplify
 from dtcc.policy import LeafStats, Policy, load
-from dtcc.simplify import proof_bounds, simplify
 from dtcc.tasks import get_task, program_inputs
 
 # Inner `x[2] < 1` is implied by `x[2] < 0` (proof); `x[0] > 4.7` is never reached because

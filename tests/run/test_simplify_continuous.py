@@ -10,9 +10,9 @@ from dtcc.ir import parse
 from dtcc.ir.nodes import Slot
 from dtcc.ir.program import Outputs, Program, Signature
 from dtcc.ir.walk import leaves
+from dtcc.passes.simplify import simplify
 from dtcc.policy import LeafStats, Policy, loads
-from dtcc.scoring import test_policy
-from dtcc.simplify import simplify
+from dtcc.rl.scoring import test_policy
 from dtcc.tasks import get_task
 
 CAR = get_task("MountainCarContinuous-v0")

@@ -38,7 +38,7 @@ from dtcc.rl.fitness import (
     summarise_test,
 )
 from dtcc.rl.native.envs import first_observations, push_cost, reset_states
-from dtcc.rl.native.genomap import FlatGenome
+from dtcc.rl.native.flat import FlatGenome
 from dtcc.rl.native.kernel import greedy_episodes, train_episodes
 from dtcc.rl.native.lower import lower
 from dtcc.rl.native.rng import branch_entropies, branch_entropy, episode_stream
@@ -173,7 +173,7 @@ class NativeEvaluator:
 
     def train_flat(self, genome: FlatGenome, seed: Seed,
                    table: ActionTable | None = None) -> TrainResult:
-        """``train`` of a genotype mapped straight to arrays (``dtcc.rl.native.genomap``)."""
+        """``train`` of a genotype mapped straight to arrays (``dtcc.ge.genomap``)."""
         n_actions, pushes, costs = self._decoding(table)
         return self._train(genome.arrays, genome.forced(n_actions, self._slots), n_actions,
                            pushes, costs, seed)

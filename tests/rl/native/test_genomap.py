@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 from dtcc.ge.direct import DirectMapper
+from dtcc.ge.genomap import DEFER, FlatGenome, FlatMapper
 from dtcc.grammar import Grammar, load, loads
 from dtcc.ir.limits import MAX_SPLIT_DEPTH
 from dtcc.resources import grammar_path
 from dtcc.rl.fitness import fixed_actions
-from dtcc.rl.native.genomap import DEFER, FlatGenome, FlatMapper
 from dtcc.rl.native.lower import lower
 from dtcc.tasks import get_task
 from tests.ge.genotypes import random_and_mutated
@@ -136,7 +136,7 @@ def test_bytecode_linear_and_simple_tests_mix_as_lower_lays_them_out() -> None:
 
 
 def test_a_native_runs_mapper_goes_flat_and_spells_the_text_on_demand() -> None:
-    from dtcc.episodic import Job, Mapper
+    from dtcc.kinds.episodic import Job, Mapper
 
     grammar, direct, _, _ = _mappers("cartpole_orthogonal.bnf", "CartPole-v1")
     mapper = Mapper(grammar, 0, get_task("CartPole-v1").signature, flat=True)

@@ -1,0 +1,1 @@
+"""Run kinds: one package per kind, found through :mod:`dtcc.kinds.registry`."""

@@ -1,0 +1,1 @@
+"""The discrete kind: GE + Q-learning leaves (thesis chapter 3, Algorithm 1)."""

@@ -1,9 +1,0 @@
-"""Vision pipelines on Atari (thesis chapter 5): CMA-ES kernels feeding a GP decision tree.
-
-``stage`` is the feature stage (crop, resize, integer kernel correlation, argmax), ``gp``
-the typed tree GP over the IR, ``cmaes`` the kernel search, ``behaviour`` the DBSCAN
-evaluation skipping, ``run`` the run kind, ``emit_code``/``sheet`` the compiled artefacts.
-Modules are imported on demand (they need the ``atari`` extra: ale-py, cma, scikit-learn).
-"""
-
-__all__: list[str] = []

@@ -4,7 +4,9 @@ The stage has the three faces DESIGN.md asks of a feature stage: :func:`battlefi
 is the vectorised numpy face the training loop calls once per step for every live agent,
 :func:`reference_features` is the plain-Python reference (one agent, one flat observation in
 magent2's row, column, channel order) that the emitted Python and C are tested against, and
-``dtcc.kinds.team.emit`` prints the same computation in each target.
+``templates/stages/battlefield.*`` print the same computation in each target. The stage is
+registered as ``battlefield`` in ``dtcc.tasks.stages``, so ``dtcc.emit.render`` compiles a
+team through the same entry point as any policy.
 
 Every face computes the same doubles: observations are widened from float32 exactly, the
 global densities are sums the reference takes left to right and numpy as a matrix product,

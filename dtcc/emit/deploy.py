@@ -48,6 +48,14 @@ class Deployment:
     """(figure, value) rows of the artefact's scores for the rule sheet."""
     team: bool = False
     """Several agents: ``act`` takes the agent first."""
+    action_words: tuple[str, ...] = ()
+    """Each action in words for comments and the rule sheet (empty: the action names)."""
+
+    def words(self, k: int) -> str:
+        """Action ``k`` in words."""
+        if k < len(self.action_words):
+            return self.action_words[k]
+        return self.members[0].policy.program.outputs.names[k]
 
     def feature_stage(self) -> FeatureStage:
         """The registered stage, checked against the first tree's inputs and the parameters."""

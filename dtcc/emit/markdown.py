@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any, Final
 
@@ -299,10 +300,9 @@ def _phrase(test: Compare, program: Program, binary: frozenset[int]) -> str:
     return _code(compare_to_text(test, [s.name for s in program.inputs]))
 
 
-def _words(member: Member, binary: frozenset[int]) -> list[str]:
+def _words(member: Member, binary: frozenset[int], words: Callable[[int], str]) -> list[str]:
     """The tree as nested if/otherwise bullets, iteratively (deep trees)."""
     program = member.policy.program
-    names = action_names(program)
     lines: list[str] = []
     stack: list[str | tuple[Tree, int]] = [(program.tree, 0)]
     while stack:
@@ -314,7 +314,7 @@ def _words(member: Member, binary: frozenset[int]) -> list[str]:
         pad = "  " * level
         match node:
             case Leaf(output=Action(k=k)):
-                lines.append(f"{pad}- do **{md(names[k])}** (action {k}), leaf {node.id}")
+                lines.append(f"{pad}- do **{md(words(k))}** (action {k}), leaf {node.id}")
             case Split(test=test, then=then, other=other):
                 lines.append(f"{pad}- if {_phrase(test, program, binary)}:")
                 stack.extend([(other, level + 1), f"{pad}- otherwise:", (then, level + 1)])
@@ -323,15 +323,14 @@ def _words(member: Member, binary: frozenset[int]) -> list[str]:
     return lines
 
 
-def _leaf_table(member: Member) -> list[str]:
+def _leaf_table(member: Member, words: Callable[[int], str]) -> list[str]:
     program = member.policy.program
-    names = action_names(program)
     rows = ["| leaf | action | coverage |", "|---|---|---|"]
     for leaf in leaves(program.tree):
         stats = member.policy.leaves.get(leaf.id)
         share = DASH if stats is None or stats.coverage is None else \
             f"{100 * stats.coverage:.1f} %"
-        action = md(names[leaf.output.k]) if isinstance(leaf.output, Action) else DASH
+        action = md(words(leaf.output.k)) if isinstance(leaf.output, Action) else DASH
         rows.append(f"| {leaf.id} | {action} | {share} |")
     return rows
 
@@ -365,5 +364,6 @@ def emit_staged_markdown(deployment: Deployment, name: str) -> dict[str, str]:
             lines += stage.sheet(program.tree, program.task_id, deployment.params)
             lines += ["## The decision tree in words", "",
                       *(f"- `{s.name}`: {md(s.label)}" for s in program.inputs), ""]
-        lines += [*_words(member, block.binary), "", *_leaf_table(member), ""]
+        lines += [*_words(member, block.binary, deployment.words), "",
+                  *_leaf_table(member, deployment.words), ""]
     return {f"{name}.md": "\n".join(lines)}

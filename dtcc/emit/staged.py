@@ -33,12 +33,12 @@ def _ident(deployment: Deployment, k: int) -> str:
     return f"agent_{k}" if deployment.team else "decide"
 
 
-def _leaf(names: tuple[str, ...], end: str,
+def _leaf(words: Callable[[int], str], end: str,
           comment: Callable[[str], str]) -> Callable[[Leaf], list[str]]:
     def leaf(node: Leaf) -> list[str]:
         if not isinstance(node.output, Action):
             raise DtccError("tree", f"leaf {node.id} has no fixed action")
-        return [f"return {node.output.k}{end}  {comment(names[node.output.k])}"]
+        return [f"return {node.output.k}{end}  {comment(words(node.output.k))}"]
     return leaf
 
 
@@ -58,11 +58,11 @@ def _tree(deployment: Deployment, k: int, member: Member, language: str) -> dict
     if python:
         local = [f"{names[i]} = float(x[{i}])  # {one_line(program.inputs[i].label)}"
                  for i in read]
-        leaf = _leaf(program.outputs.names, "", lambda w: f"# {one_line(w)}")
+        leaf = _leaf(deployment.words, "", lambda w: f"# {one_line(w)}")
     else:
         local = [f"const double {names[i]} = (double)x[{i}]; "
                  f"/* {c_comment(program.inputs[i].label)} */" for i in read]
-        leaf = _leaf(program.outputs.names, ";", lambda w: f"/* {c_comment(w)} */")
+        leaf = _leaf(deployment.words, ";", lambda w: f"/* {c_comment(w)} */")
     body = nest(program.tree, syntax, lambda test: printer(test, names.__getitem__, used), leaf)
     if used.names:
         raise DtccError(f"{member.name}.tree", "uses helpers (division, min, max) the staged "

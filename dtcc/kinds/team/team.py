@@ -112,7 +112,8 @@ class Team:
                         for k, agent in enumerate(self.agents))
         return Deployment(title=f"{self.task.id} team of {len(self.agents)} agents",
                           source=f"a {FORMAT} file", stage=self.task.features, params=None,
-                          members=members, metric_rows=tuple(rows), team=True)
+                          members=members, metric_rows=tuple(rows), team=True,
+                          action_words=tuple(words for _, words in self.task.actions))
 
     def with_agents(self, agents: tuple[Agent, ...]) -> Team:
         """The same team with other agents (a simplified team)."""

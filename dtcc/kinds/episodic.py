@@ -20,10 +20,9 @@ from dtcc.config import RunConfig, dump_toml
 from dtcc.errors import DtccError
 from dtcc.ge.direct import DirectMapper
 from dtcc.grammar import Grammar
-from dtcc.ir import parse
-from dtcc.ir.limits import DepthError
 from dtcc.ir.nodes import Tree
 from dtcc.ir.program import Features, Signature
+from dtcc.ir.treecache import TreeCache
 from dtcc.kinds.workspace import grammar_for, task_for
 from dtcc.rl import (
     INVALID_FITNESS,
@@ -38,7 +37,6 @@ from dtcc.rl.episodes import Seed
 from dtcc.run import Generations, Reporter, RunDir, RunOutcome, Saved
 from dtcc.run.plan import Plan, run_plan
 from dtcc.run.rundir import rows_from_lists
-from dtcc.tasks import TaskSpec
 
 if TYPE_CHECKING:
     from dtcc.rl.native.flat import FlatGenome
@@ -119,7 +117,7 @@ class FitnessWorker:
         self._evaluator = make_evaluator(task, config.qlearning, config.fitness.episodes,
                                          early, Features(config.task.features),
                                          config.fitness.backend)
-        self._trees = TreeCache(task, config.grammar.path)
+        self._trees = TreeCache(task.signature, config.grammar.path)
 
     def close(self) -> None:
         """Release the environment."""
@@ -128,10 +126,7 @@ class FitnessWorker:
     def __call__(self, job: Job) -> Evaluation:
         """Train the job's tree and report its fitness (−1000 for an invalid genotype)."""
         if job.flat is not None:
-            flat = getattr(self._evaluator, "train_flat", None)
-            if flat is None:
-                raise DtccError("fitness", "flat jobs need the native backend's evaluator")
-            done: TrainResult = flat(job.flat, job.seed, job.table)
+            done = self._evaluator.train_flat(job.flat, job.seed, job.table)
             return Evaluation(done.fitness, done.q, done.visits, done.steps)
         if job.phenotype is None:
             return Evaluation(INVALID_FITNESS)
@@ -226,34 +221,6 @@ class Mapper:
         built = self.direct(genotype, self.max_wraps)
         assert built is not None
         return built[0]
-
-
-class TreeCache:
-    """Phenotype text → typed tree, cached (populations repeat phenotypes a lot).
-
-    It lives in each worker, so the parsing — a large share of a generation's cost for
-    1024-codon genotypes — runs in parallel rather than in the parent.
-    """
-
-    def __init__(self, task: TaskSpec, grammar_name: str) -> None:
-        self.task, self.grammar_name = task, grammar_name
-        self._cache: dict[str, Tree | None] = {}
-
-    def __call__(self, text: str) -> Tree | None:
-        """The tree of a phenotype; None if it is too deep; an error if the DSL rejects it."""
-        if text in self._cache:
-            return self._cache[text]
-        try:
-            tree: Tree | None = parse(text, self.task.signature)
-        except DepthError:
-            tree = None
-        except DtccError as exc:
-            raise DtccError(f"grammar {self.grammar_name}",
-                            f"produced a phenotype the policy DSL rejects: {exc}") from exc
-        if len(self._cache) > 50_000:
-            self._cache.clear()
-        self._cache[text] = tree
-        return tree
 
 
 def log_row(fitness: list[float], results: list[Evaluation]) -> dict[str, Any]:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import importlib.util
 from collections.abc import Mapping
-from typing import Final, Literal, Protocol
+from typing import TYPE_CHECKING, Final, Literal, Protocol
 
 from dtcc.errors import ConfigError
 from dtcc.ir.nodes import Tree
@@ -26,6 +26,9 @@ from dtcc.rl.fitness import (
 from dtcc.rl.native import ENV_CODES, native_code
 from dtcc.rl.qlearning import QParams
 from dtcc.tasks import TaskSpec
+
+if TYPE_CHECKING:
+    from dtcc.rl.native.flat import FlatGenome
 
 __all__ = ["BACKENDS", "Backend", "EpisodeEvaluator", "evaluate_greedy", "make_evaluator",
            "numba_installed", "resolve_backend", "train", "warm_up"]
@@ -46,6 +49,11 @@ class EpisodeEvaluator(Protocol):
                  seed: Seed, noise_sigma: float = 0.0,
                  table: ActionTable | None = None) -> TestResult:
         """Greedy test episodes (learning off), counting leaf visits."""
+        ...
+
+    def train_flat(self, genome: FlatGenome, seed: Seed,
+                   table: ActionTable | None = None) -> TrainResult:
+        """``train`` of a genotype mapped straight to the native kernels' arrays."""
         ...
 
     def close(self) -> None:

@@ -16,12 +16,11 @@ from __future__ import annotations
 import statistics
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from types import TracebackType
-from typing import Any, Final, Literal
+from typing import Any, Literal
 
 import numpy as np
 
-from dtcc.errors import ConfigError, DtccError
+from dtcc.errors import DtccError
 from dtcc.ir.leaves import resolve_leaves
 from dtcc.ir.nodes import Action, Leaf, Learned, Slot, Tree
 from dtcc.ir.program import Features
@@ -36,6 +35,7 @@ from dtcc.rl.episodes import (
     learning_episode,
     seed_sequence,
 )
+from dtcc.rl.evaluator import INVALID_FITNESS, ActionTable, EvaluatorBase
 from dtcc.rl.qlearning import LeafTables, QParams, UniformStream, epsilon_at, greedy
 from dtcc.tasks import TaskSpec, feature_stage
 from dtcc.validate import check_choice, check_int
@@ -43,11 +43,6 @@ from dtcc.validate import check_choice, check_int
 __all__ = ["INVALID_FITNESS", "ActionTable", "EarlyStopping", "Evaluator", "TestResult",
            "TrainResult", "fixed_actions", "resolve_leaves", "summarise_test"]
 
-ActionTable = tuple[tuple[float, ...], ...]
-"""Continuous actions, one row of ``s_a`` components per slot (chapter 4's action set)."""
-
-INVALID_FITNESS: Final = -1000.0
-"""Fitness of a genotype that maps to no tree (thesis: −10³, far below any real score)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -148,7 +143,7 @@ def fixed_actions(tree: Tree, n_actions: int, learned: int, slots: bool = False,
     return rows
 
 
-class Evaluator:
+class Evaluator(EvaluatorBase):
     """Trains and tests trees on one task, reusing one environment for all of them.
 
     A worker process builds one ``Evaluator`` and calls ``fitness`` for every individual it
@@ -158,26 +153,11 @@ class Evaluator:
     def __init__(self, task: TaskSpec, qparams: QParams | None = None, n_episodes: int = 10,
                  early_stopping: EarlyStopping | None = None,
                  features: Features | None = None) -> None:
-        """Build the environment and the feature stage.
-
-        Raises:
-            DtccError: The task's actions are neither discrete nor continuous (Q-learning
-                leaves pick one of finitely many actions or slots), or ``n_episodes`` is
-                not positive.
-        """
-        if task.output_kind not in ("discrete", "continuous"):
-            raise DtccError(f"task {task.id}", "Q-learning leaves need discrete actions or "
-                            f"continuous slots; this task's outputs are {task.output_kind}")
-        if n_episodes < 1:
-            raise ConfigError("n_episodes", f"must be >= 1, got {n_episodes}")
-        self.task = task
-        self.qparams = qparams or QParams()
-        self.n_episodes = n_episodes
-        self.early_stopping = early_stopping
+        """Build the environment and the feature stage (the checks: ``EvaluatorBase``)."""
+        super().__init__(task, qparams, n_episodes, early_stopping, features)
         self.env = task.make()
         self._stage = feature_stage(task, features)
         self._identity = features is None or features.kind == "identity"
-        self._slots = task.output_kind == "continuous"
 
     def _decoding(self, table: ActionTable | None) -> tuple[int, Callable[[int], Any]]:
         """The number of choices a leaf has, and the step function taking that choice.
@@ -186,24 +166,12 @@ class Evaluator:
             DtccError: A continuous task without an action table (or with rows of the wrong
                 width), or a discrete task given one.
         """
-        if not self._slots:
-            if table is not None:
-                raise DtccError(f"task {self.task.id}", "a discrete task takes no action table")
+        table = self.check_table(table, self.task.n_actions)
+        if table is None:
             return self.task.n_actions, self.env.step
-        width = self.task.n_actions
-        if not table or any(len(row) != width for row in table):
-            raise DtccError(f"task {self.task.id}", f"needs an action table of rows of {width} "
-                            "numbers (one per action component)")
         rows = [np.array(row, dtype=np.float64) for row in table]
         env_step = self.env.step
         return len(rows), lambda slot: env_step(rows[slot])
-
-    def __enter__(self) -> Evaluator:
-        return self
-
-    def __exit__(self, kind: type[BaseException] | None, value: BaseException | None,
-                 traceback: TracebackType | None) -> None:
-        self.close()
 
     def close(self) -> None:
         """Release the environment."""
@@ -215,11 +183,6 @@ class Evaluator:
             return policy
         stage = self._stage
         return lambda obs: policy(stage(obs))
-
-    def fitness(self, tree: Tree | None, seed: Seed,
-                table: ActionTable | None = None) -> float:
-        """Algorithm 3's score of a tree, or ``INVALID_FITNESS`` if the genotype gave none."""
-        return INVALID_FITNESS if tree is None else self.train(tree, seed, table).fitness
 
     def train(self, tree: Tree, seed: Seed,
               table: ActionTable | None = None) -> TrainResult:
@@ -246,9 +209,8 @@ class Evaluator:
             if es is not None and es.should_stop(returns):
                 stopped = True
                 break
-        window = returns[-es.delta:] if es is not None and es.score == "window" else returns
         return TrainResult(
-            fitness=statistics.fmean(window), returns=tuple(returns),
+            fitness=self.scored(returns), returns=tuple(returns),
             q=tuple(tuple(float(v) for v in row) for row in tables.q),
             visits=tuple(tuple(row) for row in tables.visits), steps=steps,
             stopped_early=stopped,
@@ -258,9 +220,7 @@ class Evaluator:
                  seed: Seed, noise_sigma: float = 0.0,
                  table: ActionTable | None = None) -> TestResult:
         """Greedy test episodes; see ``evaluate_greedy``."""
-        if episodes < 1 or not noise_sigma >= 0.0:
-            raise ConfigError("test", f"need episodes >= 1 and noise_sigma >= 0, got "
-                                      f"{episodes}, {noise_sigma}")
+        self.check_test(episodes, noise_sigma)
         n_actions, step = self._decoding(table)
         resolved = resolve_leaves(tree, leaf_actions, slots=self._slots)
         actions = fixed_actions(resolved, n_actions, 0, self._slots)

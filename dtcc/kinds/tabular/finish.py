@@ -29,7 +29,7 @@ from dtcc.ir.nodes import Tree
 from dtcc.kinds.tabular.build import make_policy, table_metrics
 from dtcc.kinds.tabular.config import TabularConfig
 from dtcc.kinds.tabular.nsga2 import non_dominated_sort
-from dtcc.kinds.tabular.objectives import INVALID, Objective, metric_value
+from dtcc.kinds.tabular.objectives import NO_SCORE, Objective, metric_value
 from dtcc.kinds.tabular.plots import leaf_histograms, pareto_plot
 from dtcc.kinds.tabular.problem import Part, Prepared, numeric_predictions
 from dtcc.kinds.tabular.search import ScoredPopulation
@@ -58,7 +58,7 @@ class TabularOutcome:
 def _front(pop: ScoredPopulation, phenotype: Callable[[Ints], str | None],
            config: TabularConfig) -> list[tuple[str, Ints, NDArray[np.float64]]]:
     """The first front, one tree per score vector, best by the selected objective first."""
-    valid = np.flatnonzero(pop.scores[:, 0] > INVALID)
+    valid = np.flatnonzero(pop.scores[:, 0] > NO_SCORE)
     rank = non_dominated_sort(pop.scores[valid])
     found: dict[str, tuple[str, Ints, NDArray[np.float64]]] = {}
     for i in valid[rank == 0].tolist():
@@ -134,7 +134,7 @@ def _axis(objective: Objective, config: TabularConfig) -> str:
 def _plots(config: TabularConfig, pop: ScoredPopulation, front: list[dict[str, Any]],
            best: Policy, prepared: Prepared, run_dir: Path) -> None:
     objectives = config.objectives
-    valid = pop.scores[pop.scores[:, 0] > INVALID]
+    valid = pop.scores[pop.scores[:, 0] > NO_SCORE]
     if len(objectives) >= 2:
         a, b = objectives[0], objectives[1]
         axes = (_axis(a, config), _axis(b, config))

@@ -30,15 +30,19 @@ from numpy.typing import NDArray
 
 from dtcc.errors import ConfigError
 
-__all__ = ["INVALID", "METRICS", "Data", "Objective", "aggregate", "fold_scores",
+__all__ = ["NO_SCORE", "METRICS", "Data", "Objective", "aggregate", "fold_scores",
            "metric_value"]
 
 MetricName: TypeAlias = Literal["accuracy", "balanced_accuracy", "mse", "agreement",
                                 "complexity"]
 METRICS: Final = ("accuracy", "balanced_accuracy", "mse", "agreement", "complexity")
 _MAXIMISED: Final = frozenset({"accuracy", "balanced_accuracy", "agreement"})
-INVALID: Final = -1e300
-"""Signed score of an invalid genotype: below any real score, and finite for JSON."""
+NO_SCORE: Final = -1e300
+"""Signed score of an invalid genotype: below any real score, and finite for JSON.
+
+Not the episode kinds' ``INVALID_FITNESS`` (−1000, the thesis' value): a table's signed
+objectives (−MSE, −M) reach far below −1000, so an objective vector needs a floor no real
+score can meet."""
 
 Floats = NDArray[np.float64]
 Ints = NDArray[np.int64]
@@ -156,7 +160,7 @@ def fold_scores(objectives: Sequence[Objective], data: Data, folds: Sequence[Int
     for i, objective in enumerate(objectives):
         for j, rows in enumerate(folds):
             value = metric_value(objective, data, rows, pred, pred_values, m)
-            scores[i, j] = objective.signed(value) if math.isfinite(value) else INVALID
+            scores[i, j] = objective.signed(value) if math.isfinite(value) else NO_SCORE
     return scores
 
 

@@ -23,7 +23,7 @@ from dtcc.ir.program import InputSpec
 from dtcc.kinds.tabular.config import TabularConfig
 from dtcc.kinds.tabular.data import Table, class_order, read_csv
 from dtcc.kinds.tabular.folds import assign_folds
-from dtcc.kinds.tabular.objectives import INVALID, Data, aggregate, fold_scores
+from dtcc.kinds.tabular.objectives import NO_SCORE, Data, aggregate, fold_scores
 from dtcc.kinds.tabular.vector import leaf_ids, predict
 from dtcc.metrics import complexity
 from dtcc.passes import merge
@@ -191,13 +191,13 @@ class TableEvaluator:
                             ) from exc
 
     def __call__(self, phenotype: str | None) -> tuple[float, ...]:
-        """Aggregated signed scores, or ``INVALID`` for every objective without a tree."""
+        """Aggregated signed scores, or ``NO_SCORE`` for every objective without a tree."""
         if phenotype is None:
-            return tuple(INVALID for _ in self.objectives)
+            return tuple(NO_SCORE for _ in self.objectives)
         try:
             tree = self.tree(phenotype)
         except DepthError:  # deeper than dtcc.ir.limits: invalid, as an unmappable genotype
-            return tuple(INVALID for _ in self.objectives)
+            return tuple(NO_SCORE for _ in self.objectives)
         part = self.prepared.train
         pred = predict(tree, leaf_ids(tree, part.x))
         scores = fold_scores(self.objectives, part.data, self.prepared.folds, pred,

@@ -45,7 +45,7 @@ from dtcc.grammar import Grammar
 from dtcc.kinds.tabular.config import TabularConfig, dump_toml
 from dtcc.kinds.tabular.finish import TabularOutcome, finish
 from dtcc.kinds.tabular.nsga2 import non_dominated_sort
-from dtcc.kinds.tabular.objectives import INVALID
+from dtcc.kinds.tabular.objectives import NO_SCORE
 from dtcc.kinds.tabular.problem import Prepared, TableEvaluator, prepare
 from dtcc.kinds.tabular.search import (
     ScoredPopulation,
@@ -132,15 +132,15 @@ class TabularGenerations:
 
 
 def _log_row(config: TabularConfig, pop: ScoredPopulation, evaluations: int) -> dict[str, Any]:
-    valid = pop.scores[:, 0] > INVALID
+    valid = pop.scores[:, 0] > NO_SCORE
     row: dict[str, Any] = {}
     for j, objective in enumerate(config.objectives):
         column = pop.scores[valid, j]
         # No valid tree yet: the log shows the invalid score rather than NaN (JSON has none).
         row[f"best_{objective.name}"] = objective.raw(float(column.max()) if column.size
-                                                      else INVALID)
+                                                      else NO_SCORE)
         row[f"mean_{objective.name}"] = objective.raw(float(column.mean()) if column.size
-                                                      else INVALID)
+                                                      else NO_SCORE)
     row["front_size"] = int((non_dominated_sort(pop.scores) == 0).sum())
     row["valid_share"] = float(valid.mean())
     row["evaluations"] = evaluations

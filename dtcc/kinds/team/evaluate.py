@@ -15,20 +15,18 @@ from typing import Final
 
 import numpy as np
 
-from dtcc.errors import DtccError
-from dtcc.ir.limits import DepthError
-from dtcc.ir.nodes import Tree
-from dtcc.ir.parse import parse
+from dtcc.ir.treecache import TreeCache
 from dtcc.kinds.team.episode import EpisodeResult, Member, run_episode
 from dtcc.kinds.team.iql import IQLParams, Learner
 from dtcc.kinds.team.tree import FlatTree
+from dtcc.rl.evaluator import INVALID_FITNESS
 from dtcc.tasks.battlefield import MultiAgentTask, get_task
 
 __all__ = ["INVALID", "LeafData", "TeamEvaluator", "TeamJob", "TeamResult", "factory",
            "percentile70"]
 
-INVALID: Final = -1000.0
-"""Fitness of a genotype that maps to no tree (as in every dtcc run kind)."""
+INVALID: Final = INVALID_FITNESS
+"""Fitness of a genotype that maps to no tree (the one value of every episode kind)."""
 
 
 def percentile70(returns: Sequence[float]) -> float:
@@ -71,26 +69,12 @@ class TeamEvaluator:
         self.task: MultiAgentTask = get_task(task_id, max_cycles)
         self.params = params
         self.env = self.task.make_env()
-        self._trees: dict[str, Tree | None] = {}
+        self.tree = TreeCache(self.task.signature)
+        """The tree of a phenotype (None if too deep), cached."""
 
     def close(self) -> None:
         """Release the environment."""
         self.env.close()
-
-    def tree(self, text: str) -> Tree | None:
-        """The tree of a phenotype (None if too deep), cached."""
-        if text not in self._trees:
-            try:
-                self._trees[text] = parse(text, self.task.signature)
-            except DepthError:
-                self._trees[text] = None
-            except DtccError as exc:
-                raise DtccError("grammar", f"produced a phenotype the policy DSL rejects: "
-                                f"{exc}") from exc
-            if len(self._trees) > 20_000:
-                self._trees.clear()
-                return self.tree(text)
-        return self._trees[text]
 
     def __call__(self, job: TeamJob) -> TeamResult:
         """Train the team's leaves over the job's episodes and score every agent."""

@@ -12,23 +12,21 @@ gymnasium evaluator, built on first use.
 
 from __future__ import annotations
 
-import statistics
 import time
 from collections import OrderedDict
 from collections.abc import Mapping
-from types import TracebackType
 from typing import Any, Final
 
 import numpy as np
 
-from dtcc.errors import ConfigError, DtccError
+from dtcc.errors import DtccError
 from dtcc.ir.leaves import resolve_leaves
 from dtcc.ir.nodes import Leaf, Learned, Tree
 from dtcc.ir.program import Features
 from dtcc.ir.walk import leaves
 from dtcc.rl.episodes import BRANCHES, Seed
+from dtcc.rl.evaluator import EvaluatorBase
 from dtcc.rl.fitness import (
-    INVALID_FITNESS,
     ActionTable,
     EarlyStopping,
     Evaluator,
@@ -53,7 +51,7 @@ _TRAIN_Q: Final = (BRANCHES["train"], BRANCHES["q"])
 _Array = np.ndarray[Any, Any]
 
 
-class NativeEvaluator:
+class NativeEvaluator(EvaluatorBase):
     """Trains and tests trees with the numba kernels; same interface as ``Evaluator``."""
 
     def __init__(self, task: TaskSpec, qparams: QParams | None = None, n_episodes: int = 10,
@@ -68,13 +66,9 @@ class NativeEvaluator:
         if code is None:
             raise DtccError(f"task {task.id}", "has no native implementation; native tasks: "
                             f"{', '.join(ENV_CODES)} with features identity or minmax")
-        if n_episodes < 1:
-            raise ConfigError("n_episodes", f"must be >= 1, got {n_episodes}")
-        self.task, self.env_code = task, code
-        self.qparams = qparams or QParams()
-        self.n_episodes, self.early_stopping, self.features = n_episodes, early_stopping, features
+        super().__init__(task, qparams, n_episodes, early_stopping, features)
+        self.env_code = code
         self.max_steps = int(task.max_episode_steps or 0)
-        self._slots = task.output_kind == "continuous"
         self._scaling = self._scaling_arrays(features)
         self._params = self._parameters()
         self._trees: OrderedDict[int, tuple[Tree, tuple[_Array, ...],
@@ -92,13 +86,6 @@ class NativeEvaluator:
         low = np.array([s.low for s in inputs], dtype=np.float64)
         span = np.array([s.high - s.low for s in inputs], dtype=np.float64)
         return low, span
-
-    def __enter__(self) -> NativeEvaluator:
-        return self
-
-    def __exit__(self, kind: type[BaseException] | None, value: BaseException | None,
-                 traceback: TracebackType | None) -> None:
-        self.close()
 
     def close(self) -> None:
         """Release the gymnasium evaluator of noisy tests, if one was built."""
@@ -132,13 +119,9 @@ class NativeEvaluator:
         Raises:
             DtccError: As ``Evaluator``: a continuous task needs a table, a discrete one none.
         """
-        if not self._slots:
-            if table is not None:
-                raise DtccError(f"task {self.task.id}", "a discrete task takes no action table")
+        table = self.check_table(table, 1)
+        if table is None:
             return self._discrete
-        if not table or any(len(row) != 1 for row in table):
-            raise DtccError(f"task {self.task.id}", "needs an action table of rows of 1 "
-                            "numbers (one per action component)")
         pushes = np.array([float(row[0]) for row in table], dtype=np.float64)
         return len(table), pushes, np.array([push_cost(p) for p in pushes.tolist()])
 
@@ -148,11 +131,6 @@ class NativeEvaluator:
             return self._no_obs
         seeds = episode_stream(entropy, n, np.uint64(top))
         return first_observations(self.env_code, reset_states(self.env_code, seeds))
-
-    def fitness(self, tree: Tree | None, seed: Seed,
-                table: ActionTable | None = None) -> float:
-        """Algorithm 3's score of a tree, or ``INVALID_FITNESS`` if the genotype gave none."""
-        return INVALID_FITNESS if tree is None else self.train(tree, seed, table).fitness
 
     def _parameters(self) -> tuple[_Array, _Array]:
         """The kernel's integer and float settings (see ``train_episodes``)."""
@@ -190,10 +168,8 @@ class NativeEvaluator:
             q_entropy, first, *flat, *self._scaling,
             q, visits, forced, *self._params, pushes, costs, returns)
         ran = returns[:done].tolist()
-        es = self.early_stopping
-        window = ran[-es.delta:] if es is not None and es.score == "window" else ran
         return TrainResult(
-            fitness=statistics.fmean(window), returns=tuple(ran),
+            fitness=self.scored(ran), returns=tuple(ran),
             q=tuple(map(tuple, q.tolist())), visits=tuple(map(tuple, visits.tolist())),
             steps=steps,
             stopped_early=stopped)
@@ -202,9 +178,7 @@ class NativeEvaluator:
                  seed: Seed, noise_sigma: float = 0.0,
                  table: ActionTable | None = None) -> TestResult:
         """Greedy test episodes, learning off (noisy ones on the gymnasium path)."""
-        if episodes < 1 or not noise_sigma >= 0.0:
-            raise ConfigError("test", f"need episodes >= 1 and noise_sigma >= 0, got "
-                                      f"{episodes}, {noise_sigma}")
+        self.check_test(episodes, noise_sigma)
         if noise_sigma > 0.0:
             if self._gymnasium is None:
                 self._gymnasium = Evaluator(self.task, self.qparams, 1, None, self.features)

@@ -39,6 +39,7 @@ from dtcc.kinds.team.native.engine import (  # noqa: E402
     Engine,
     minstd_next,
 )
+from dtcc.kinds.team.native.engine import _shuffle as shuffle  # noqa: E402
 from dtcc.kinds.team.native.rules import Rules, battlefield_layout, minstd_seed  # noqa: E402
 from dtcc.tasks.battlefield import BATTLEFIELD_ENV, get_task  # noqa: E402
 from dtcc.tasks.battlefield_features import battlefield_features  # noqa: E402
@@ -221,7 +222,8 @@ def env() -> Any:
     made.close()
 
 
-def _replay(env: Any, eng: Engine, episodes: int, first_seed: int) -> tuple[list[str], dict[str, int]]:
+def _replay(env: Any, eng: Engine, episodes: int,
+            first_seed: int) -> tuple[list[str], dict[str, int]]:
     """``episodes`` lockstep episodes cycling through the policies; problems and totals."""
     problems: list[str] = []
     totals = {"episodes": 0, "steps": 0, "kills": 0, "ended": 0}
@@ -275,7 +277,10 @@ int main(int argc, char **argv) {
         for (int k = 0; k < 20; k++) printf("%lu ", (unsigned long)engine());
         int order[12];
         for (int i = 0; i < 12; i++) order[i] = i;
-        for (int i = 0; i < 12; i++) { int j = (int)engine() % (i + 1); std::swap(order[i], order[j]); }
+        for (int i = 0; i < 12; i++) {
+            int j = (int)engine() % (i + 1);
+            std::swap(order[i], order[j]);
+        }
         for (int i = 0; i < 12; i++) printf("%d ", order[i]);
         printf("\n");
     }
@@ -302,8 +307,7 @@ def test_minstd_is_libstdcxx_default_random_engine(tmp_path: Path) -> None:
             stream.append(x)
         eng.s["misc"][M_RNG] = x
         order = np.arange(12, dtype=np.int64)
-        from dtcc.kinds.team.native.engine import _shuffle
-        _shuffle(order, 12, eng.s["misc"])
+        shuffle(order, 12, eng.s["misc"])
         assert [int(v) for v in line.split()] == stream + order.tolist(), seed
 
 

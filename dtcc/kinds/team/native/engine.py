@@ -38,8 +38,8 @@ from dtcc.kinds.team.native.rules import (
 )
 from dtcc.tasks.battlefield_features import BIN, N_FEATURES
 
-__all__ = ["Engine", "agent_features", "features_many", "minimaps", "minstd_next", "minstd_state", "new_state",
-           "observe", "observe_many", "reset", "step"]
+__all__ = ["Engine", "agent_features", "features_many", "minimaps", "minstd_next",
+           "minstd_state", "new_state", "observe", "observe_many", "reset", "step"]
 
 # columns of the int64 agent table
 X, Y, GROUP, DEAD, LISTED, OP, OBJ = range(7)
@@ -394,7 +394,8 @@ def new_state(rules: Rules, layout: Layout) -> dict[str, NDArray[Any]]:
             "start": np.array(layout.agents, dtype=np.int64).reshape(n, 3),
             "numbers": rules.numbers(), "moves": np.array(rules.moves, dtype=np.int64),
             "attacks": np.array(rules.attacks, dtype=np.int64),
-            "mask": view_mask(rules.view_radius), "order": np.zeros(n, dtype=np.int64), "acts": np.zeros(n, dtype=np.int64),
+            "mask": view_mask(rules.view_radius), "order": np.zeros(n, dtype=np.int64),
+            "acts": np.zeros(n, dtype=np.int64),
             "maps": np.zeros((2, 13, 13), dtype=np.float32)}
 
 

@@ -31,6 +31,9 @@ __all__ = ["KILL_REWARD", "Layout", "Rules", "battlefield_layout", "circle", "mi
 KILL_REWARD: Final = 5.0
 """``magent2.environments.battle.battle.KILL_REWARD``."""
 MINSTD_M: Final = 2**31 - 1
+_LIBRARY_DEFAULTS: Final = {"map_size": 80, "step_reward": -0.005, "dead_penalty": -0.1,
+                            "attack_penalty": -0.1, "attack_opponent_reward": 0.2}
+"""``battlefield_v5.parallel_env``'s own defaults, for arguments a caller leaves out."""
 """Modulus of libstdc++'s ``minstd_rand0`` (``std::default_random_engine``)."""
 
 
@@ -110,12 +113,19 @@ class Rules:
     @classmethod
     def from_env(cls, env: Mapping[str, Any] = BATTLEFIELD_ENV,
                  max_cycles: int = 500) -> Rules:
-        """The rules of ``battlefield_v5.parallel_env(**env, max_cycles=...)``."""
+        """The rules of ``battlefield_v5.parallel_env(**env, max_cycles=...)``.
+
+        Arguments left out take magent2's defaults (attack_opponent_reward 0.2), as the
+        environment would; ``minimap_mode`` must be on and ``extra_features`` off.
+        """
         if not env.get("minimap_mode", False) or env.get("extra_features", False):
             raise ValueError("the native engine plays minimap_mode=True, extra_features=False")
-        names = ("step_reward", "dead_penalty", "attack_penalty", "attack_opponent_reward")
-        return cls(int(env.get("map_size", 80)), max_cycles,
-                   **{k: float(env[k]) for k in names if k in env})
+        got = {**_LIBRARY_DEFAULTS, **env}
+        return cls(int(got["map_size"]), max_cycles,
+                   step_reward=float(got["step_reward"]),
+                   dead_penalty=float(got["dead_penalty"]),
+                   attack_penalty=float(got["attack_penalty"]),
+                   attack_opponent_reward=float(got["attack_opponent_reward"]))
 
     def with_moves(self, moves: tuple[tuple[int, int], ...]) -> Rules:
         """The same game with another move table (tests mutate one move with it)."""

@@ -26,13 +26,20 @@ def text(result: Explanation) -> str:
 
 
 def _explain(
-    policy_path: Path = typer.Argument(..., metavar="POLICY", help="A *.policy.json file."),
+    policy_path: Path = typer.Argument(..., metavar="POLICY",
+                                       help="A *.policy.json or *.team.json file."),
     observation: list[float] = typer.Argument(..., metavar="OBS...",
                                               help="The raw observation, in the task's order."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
+    agent: str | None = typer.Option(None, "--agent", help="Team files: the agent whose "
+                                     "tree to read (over the 34 stage features)."),
 ) -> None:
-    """The path an observation takes, in words, and the one-input changes that flip it."""
-    result = explain(review_policy(policy_path), observation)
+    """The path an observation takes, in words, and the one-input changes that flip it.
+
+    A vision pipeline's observation is its stage's outputs (the kernels' coordinates); a
+    team agent's, the 34 battlefield features.
+    """
+    result = explain(review_policy(policy_path, agent), observation)
     if as_json:
         typer.echo(json.dumps(result.to_json(), allow_nan=False, ensure_ascii=False))
     else:

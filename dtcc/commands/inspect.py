@@ -38,9 +38,11 @@ def inspect(
     policy: Annotated[Path | None, typer.Argument(help="A *.policy.json file.")] = None,
     expr: Annotated[str | None, typer.Option("--expr", help="Policy DSL text.")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
+    agent: Annotated[str | None, typer.Option(
+        "--agent", help="Team files: the agent whose tree to show.")] = None,
 ) -> None:
     """Show a policy tree and its complexity M."""
-    tree, names = _load(policy, expr)
+    tree, names = _load(policy, expr, agent)
     figures = summary(tree)
     if as_json:
         typer.echo(json.dumps(figures))
@@ -56,7 +58,8 @@ def inspect(
     console.print(table)
 
 
-def _load(policy: Path | None, expr: str | None) -> tuple[Tree, Sequence[str] | None]:
+def _load(policy: Path | None, expr: str | None,
+          agent: str | None = None) -> tuple[Tree, Sequence[str] | None]:
     """The tree to show and the task's input names (``None`` for DSL text: ``x[i]``)."""
     if (policy is None) == (expr is None):
         raise DtccError("inspect", "give either a POLICY file or --expr TEXT")
@@ -64,7 +67,7 @@ def _load(policy: Path | None, expr: str | None) -> tuple[Tree, Sequence[str] | 
         return parse(expr or ""), None
     from dtcc.kinds.registry import review_policy
 
-    loaded = review_policy(policy)
+    loaded = review_policy(policy, agent)
     return loaded.program.tree, tuple(spec.name for spec in loaded.program.inputs)
 
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import typer
 
-from dtcc.policy import load
+from dtcc.kinds.registry import review_policy
 from dtcc.review.verify import PATH_SECONDS, Verdict, verify
 from dtcc.validate import check_int, check_number
 
@@ -45,7 +45,8 @@ def _why(result: Verdict) -> str:
 
 
 def _verify(
-    policy_path: Path = typer.Argument(..., metavar="POLICY", help="A *.policy.json file."),
+    policy_path: Path = typer.Argument(..., metavar="POLICY",
+                                       help="A *.policy.json or *.team.json file."),
     assume: list[str] = typer.Option([], "--assume", help="A condition on the raw inputs, "
                                      "e.g. 'theta > 0.1' (repeat for several)."),
     expect: str = typer.Option(..., "--expect", help="The answer expected, e.g. "
@@ -58,12 +59,14 @@ def _verify(
     scaled: bool = typer.Option(False, "--scaled", help="The assumptions read the feature "
                                 "stage's outputs (e.g. min-max scaled inputs), not raw ones."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
+    agent: str | None = typer.Option(None, "--agent", help="Team files: the agent whose "
+                                     "tree to read (over the 34 stage features)."),
 ) -> int:
     """Prove (exit 0), refute with a confirmed counterexample (1), or say unknown (3)."""
     check_int("--search", search, 0)
     check_int("--seed", seed, 0)
     check_number("--timeout", timeout, 0.0)
-    policy = load(policy_path)
+    policy = review_policy(policy_path, agent)
     result = verify(policy, assume, expect, search=search, seed=seed, scaled=scaled,
                     timeout=timeout)
     if as_json:

@@ -30,7 +30,8 @@ if TYPE_CHECKING:
 
 __all__ = ["KINDS", "Artifact", "ConfiguredRun", "RunKind", "RunRequest", "SimplifyRequest",
            "TestRequest", "evolve", "get_kind", "kind_for_artifact", "kind_for_config",
-           "read_artifact", "review_policy", "section"]
+           "read_artifact", "review_policy", "section",
+           "single_policy"]
 
 KINDS = ("discrete", "continuous", "tabular", "team", "vision")
 """Every registered kind, in the order the README's table lists them."""
@@ -166,8 +167,9 @@ class RunKind:
     """``dtcc compile``: file name → text for a target and a base name."""
     simplify: Callable[[Artifact, SimplifyRequest], None]
     """``dtcc simplify``: writes the simplified artefact and prints its report."""
-    review: Callable[[Artifact], Any] | None = None
-    """The policy ``inspect``/``verify``/``explain`` reason over; None: they do not apply."""
+    review: Callable[[Artifact, str | None], Any] | None = None
+    """The policy ``inspect``/``verify``/``explain`` reason over (over the feature stage's
+    outputs, of one agent for a team: the ``--agent`` given); None: they do not apply."""
     review_note: str = ""
     """Why the review tools do not apply, when ``review`` is None."""
     searcher: Callable[..., RunOutcome[Any]] | None = None
@@ -250,9 +252,18 @@ def section(artifact: Artifact, *keys: str) -> Any:
     return value
 
 
-def review_policy(path: Path) -> Any:
+def review_policy(path: Path, agent: str | None = None) -> Any:
     """The policy ``inspect``/``verify``/``explain`` reason over, or one line saying why not."""
     kind, artifact = kind_for_artifact(path)
     if kind.review is None:
         raise DtccError(str(path), kind.review_note or f"{kind.name} files are not reviewable")
-    return kind.review(artifact)
+    return kind.review(artifact, agent)
+
+
+def single_policy(artifact: Artifact, agent: str | None) -> Any:
+    """A one-tree policy file as the review tools read it (``--agent`` is for teams)."""
+    from dtcc.policy import load
+
+    if agent is not None:
+        raise ConfigError("--agent", f"applies to team files; {artifact.path} holds one tree")
+    return load(artifact.path)

@@ -94,11 +94,22 @@ def subject(policy: Policy, box: Sequence[tuple[float, float]] | None = None) ->
 
 
 def _enforced(policy: Policy) -> Box:
+    """A gymnasium task's enforced bounds; elsewhere the bounds the policy declares.
+
+    A team agent's inputs are the battlefield features (each in [0, 1]) and a pipeline's
+    the kernels' coordinates (in [0, 91]): the stage guarantees those ranges, so proofs may
+    rely on them. A declared bound that is not finite stays open.
+    """
     if policy.program.task_kind != "gymnasium":
-        return tuple((-math.inf, math.inf) for _ in policy.program.inputs)
+        return tuple((s.low, s.high) if policy.program.task_kind in _STAGED else
+                     (-math.inf, math.inf) for s in policy.program.inputs)
     from dtcc.rl.scoring import policy_task
 
     return policy_task(policy, "dtcc review").enforced
+
+
+_STAGED = ("pettingzoo", "atari")
+"""Task kinds whose tree inputs are a feature stage's outputs, bounded by construction."""
 
 
 def _substitute_tree(tree: Tree, derived: Sequence[Expr | None]) -> Tree:

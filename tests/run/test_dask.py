@@ -155,3 +155,52 @@ def test_run_scheduler_is_checked_like_every_key(tmp_path: Path,
     assert main(["evolve", str(tiny_cartpole(tmp_path / "d.toml", tmp_path / "run")),
                  "--scheduler", "nowhere", "--quiet"]) == 2
     assert "run.scheduler" in capsys.readouterr().err
+
+
+def _search(config: Path, out: Path, scheduler: str | None,
+            reporter: Reporter | None = None) -> Path:
+    """Any kind's generations through the registry, as ``dtcc evolve`` runs them."""
+    from dtcc.kinds.registry import RunRequest, kind_for_config
+
+    _, run = kind_for_config(RunRequest(config, out=str(out)))
+    with use_scheduler(Scheduler(scheduler) if scheduler else None):
+        outcome = run.search(RunDir(out), resume=False, force=False,
+                             reporter=reporter or Reporter())
+    assert outcome.finished
+    return out
+
+
+def _slow_team(folder: Path) -> Path:
+    """Team jobs long enough (60-step episodes) that a worker is busy when results come."""
+    from tests.kinds.test_behaviours import TEAM
+
+    text = TEAM.format(generations=2, out=folder / "unused").replace(
+        "max_cycles = 12", "max_cycles = 60").replace("n_p = 4", "n_p = 8")
+    path = folder / "team.toml"
+    path.write_text(text)
+    return path
+
+
+def _slow_vision(folder: Path) -> Path:
+    """Pipeline jobs of 200 emulator steps each."""
+    from tests.kinds.vision.test_cli import CONFIG
+
+    text = CONFIG.format(out=folder / "unused").replace("generations = 0", "generations = 2")
+    text = text.replace("population = 3", "population = 6").replace(
+        "vision_samples = 5", "vision_samples = 40").replace("tree_samples = 10",
+                                                            "tree_samples = 40")
+    path = folder / "vision.toml"
+    path.write_text(text.replace("max_steps = 40", "max_steps = 300", 1))
+    return path
+
+
+@pytest.mark.parametrize("make", [_slow_team, _slow_vision], ids=["team", "vision"])
+def test_a_worker_killed_mid_generation_changes_nothing_for_teams_and_pipelines(
+        tmp_path: Path, cluster: Client, make: Any) -> None:
+    config = make(tmp_path)
+    serial = _search(config, tmp_path / "serial", None)
+    killer = _KillOneWorker(cluster)
+    killed = _search(config, tmp_path / "killed", cluster.scheduler.address, killer)
+    assert killer.killed is not None, "no worker was busy when the generation's results came"
+    assert not _alive(killer.killed[1])
+    assert final_state(serial) == final_state(killed)

@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from dtcc.kinds.policies import claims_gymnasium, render_policy, simplify_policy, test_policy_file
-from dtcc.kinds.registry import Artifact, RunKind, RunRequest
+from dtcc.kinds.registry import RunKind, RunRequest, single_policy
 
 __all__ = ["KIND"]
 
@@ -22,12 +22,6 @@ def _configure(request: RunRequest) -> Any:
     return configure_gymnasium(request, _search)
 
 
-def _review(artifact: Artifact) -> Any:
-    from dtcc.policy import load
-
-    return load(artifact.path)
-
-
 KIND = RunKind(
     name="discrete",
     evolves="a decision tree whose leaves Q-learn discrete actions (GE, Algorithm 1)",
@@ -39,6 +33,6 @@ KIND = RunKind(
     test=test_policy_file,
     render=render_policy,
     simplify=simplify_policy,
-    review=_review,
+    review=single_policy,
     searcher=_search,
 )

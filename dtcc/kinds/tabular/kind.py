@@ -16,7 +16,15 @@ from rich.table import Table
 from dtcc.config import RunSettings
 from dtcc.errors import ConfigError
 from dtcc.kinds.overrides import overridden
-from dtcc.kinds.registry import Artifact, RunKind, RunRequest, SimplifyRequest, TestRequest, section
+from dtcc.kinds.registry import (
+    Artifact,
+    RunKind,
+    RunRequest,
+    SimplifyRequest,
+    TestRequest,
+    section,
+    single_policy,
+)
 
 if TYPE_CHECKING:
     from dtcc.kinds.tabular.config import TabularConfig
@@ -120,12 +128,6 @@ def _simplify(artifact: Artifact, request: SimplifyRequest) -> None:
     console.print(f"wrote {request.out}")
 
 
-def _review(artifact: Artifact) -> Any:
-    from dtcc.policy import load
-
-    return load(artifact.path)
-
-
 def _summary(outcome: TabularOutcome) -> Table:
     """The best tree's fold and test scores as one table."""
     best: dict[str, Any] = outcome.metrics["best"]
@@ -156,5 +158,5 @@ KIND = RunKind(
     test=_test,
     render=_render,
     simplify=_simplify,
-    review=_review,
+    review=single_policy,
 )

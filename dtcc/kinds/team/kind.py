@@ -140,6 +140,21 @@ def _simplify(artifact: Artifact, request: SimplifyRequest) -> None:
 
 
 
+def _review(artifact: Artifact, agent: str | None) -> Any:
+    """One agent's tree as a policy over the stage's 34 features (each in [0, 1])."""
+    from dtcc.kinds.team.team import load_team
+
+    team = load_team(artifact.path)
+    names = [a.name for a in team.agents]
+    if agent is None and len(names) == 1:
+        agent = names[0]
+    if agent not in names:
+        given = "give --agent NAME" if agent is None else f"no agent {agent!r}"
+        raise ConfigError("--agent", f"{given}; {artifact.path} holds {', '.join(names)} "
+                          "(the tools read one agent's tree over the 34 features)")
+    return team.policy(names.index(agent))
+
+
 KIND = RunKind(
     name="team",
     evolves="one tree per agent of a team, leaves by independent Q-learning (chapter 6)",
@@ -152,7 +167,5 @@ KIND = RunKind(
     test=_test,
     render=_render,
     simplify=_simplify,
-    review_note="team files are not supported by inspect, verify and explain yet (each "
-                "agent's tree reads the 34 stage features; compile --target markdown shows "
-                "them)",
+    review=_review,
 )

@@ -130,6 +130,20 @@ def _simplify(artifact: Artifact, request: SimplifyRequest) -> None:
                       "beside best.policy.json (visit pruning needs the emulator's frames)")
 
 
+def _review(artifact: Artifact, agent: str | None) -> Any:
+    """The pipeline's tree as a policy over the stage's outputs: kernel coordinates.
+
+    Each input is a best-match coordinate, in [0, 91] as the policy declares; the review
+    tools reason over those (an observation for ``explain`` is the 2k coordinates).
+    """
+    from dtcc.policy import load
+
+    if agent is not None:
+        raise ConfigError("--agent", f"applies to team files; {artifact.path} is a pipeline")
+    policy = load(artifact.path)
+    return replace(policy, stage=None)
+
+
 KIND = RunKind(
     name="vision",
     evolves="convolution kernels (CMA-ES) and a tree over their coordinates (GP), "
@@ -142,7 +156,5 @@ KIND = RunKind(
     test=_test,
     render=_render,
     simplify=_simplify,
-    review_note="vision pipelines are not supported by inspect, verify and explain yet (the "
-                "tree reads kernel coordinates that only the emulator's frames give; compile "
-                "--target markdown shows the rules)",
+    review=_review,
 )

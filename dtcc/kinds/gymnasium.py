@@ -16,10 +16,11 @@ from typing import Any
 from rich.console import Console
 from rich.table import Table
 
-from dtcc.config import RunConfig, RunSettings
+from dtcc.config import RunConfig
 from dtcc.errors import ConfigError
 from dtcc.grammar import Grammar
 from dtcc.ir import to_text
+from dtcc.kinds.configured import Configured
 from dtcc.kinds.policies import removals, simplify_report
 from dtcc.kinds.registry import RunRequest
 from dtcc.kinds.workspace import grammar_for, resolve_config, task_for
@@ -33,19 +34,12 @@ Search = Callable[..., RunOutcome[Any]]
 
 
 @dataclass(frozen=True)
-class GymnasiumRun:
+class GymnasiumRun(Configured[RunConfig]):
     """A resolved gymnasium config with its task and grammar, ready to run."""
 
-    config: RunConfig
     task: TaskSpec
     grammar: Grammar
     searcher: Search
-    scheduler: str | None
-
-    @property
-    def run(self) -> RunSettings:
-        """The shared ``[run]`` settings."""
-        return self.config.run
 
     def search(self, run_dir: RunDir, *, resume: bool, force: bool,
                reporter: Reporter) -> RunOutcome[Any]:
@@ -74,7 +68,7 @@ def configure_gymnasium(request: RunRequest, searcher: Search) -> GymnasiumRun:
     scheduler = cfg.run.scheduler
     cfg = replace(cfg, run=replace(cfg.run, scheduler=None))  # not part of the run's identity
     task = task_for(cfg)
-    return GymnasiumRun(cfg, task, grammar_for(cfg, task), searcher, scheduler)
+    return GymnasiumRun(cfg, scheduler, task, grammar_for(cfg, task), searcher)
 
 
 def _summary(console: Console, run_dir: RunDir, finished: Any) -> None:

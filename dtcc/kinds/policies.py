@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -19,13 +20,41 @@ from rich.console import Console
 from rich.table import Table
 
 from dtcc.errors import ConfigError
-from dtcc.kinds.registry import Artifact, SimplifyRequest, TestRequest, section
+from dtcc.kinds.registry import (
+    Artifact,
+    RunKind,
+    RunRequest,
+    SimplifyRequest,
+    TestRequest,
+    section,
+    single_policy,
+)
 from dtcc.policy import Policy, load
 from dtcc.tasks import TaskSpec
 from dtcc.validate import check_int, check_number
 
-__all__ = ["claims_gymnasium", "print_figures", "render_policy", "simplify_policy",
-           "test_policy_file"]
+__all__ = ["claims_gymnasium", "gymnasium_kind", "print_figures", "render_policy",
+           "simplify_policy", "test_policy_file"]
+
+
+def gymnasium_kind(name: str, evolves: str, sections: tuple[str, ...],
+                   search: Callable[..., Any]) -> RunKind:
+    """A gymnasium kind: its policies are tested, compiled and reviewed alike.
+
+    ``search`` is the kind's ``search(config, run_dir, *, resume, force, reporter,
+    grammar)``; ``name`` is also the policies' output kind it claims.
+    """
+    def configure(request: RunRequest) -> Any:
+        from dtcc.kinds.gymnasium import configure_gymnasium
+
+        return configure_gymnasium(request, search)
+
+    return RunKind(
+        name=name, evolves=evolves, sections=sections,
+        metrics=("min", "max", "solved_share", "solved", "threshold", "noise"),
+        targets=("python", "c", "markdown"), configure=configure,
+        claims=lambda artifact: claims_gymnasium(artifact, name), test=test_policy_file,
+        render=render_policy, simplify=simplify_policy, review=single_policy, searcher=search)
 
 
 def claims_gymnasium(artifact: Artifact, outputs: str) -> bool:

@@ -8,10 +8,21 @@ Entry points: ``evolve_tabular`` (a whole run into a run directory), ``load_tabu
 what ``dtcc test POLICY --data FILE`` reports).
 """
 
-from dtcc.kinds.tabular.build import score_policy
-from dtcc.kinds.tabular.config import TabularConfig, load_tabular_config
-from dtcc.kinds.tabular.finish import TabularOutcome
-from dtcc.kinds.tabular.run import evolve_tabular
+from __future__ import annotations
+
+import importlib
+from typing import Any
 
 __all__ = ["TabularConfig", "TabularOutcome", "evolve_tabular", "load_tabular_config",
            "score_policy"]
+
+_WHERE = {"score_policy": "build", "TabularConfig": "config", "load_tabular_config": "config",
+          "TabularOutcome": "finish", "evolve_tabular": "run"}
+"""Where each public name lives: loaded on first use, so that finding the kind of a file
+(``dtcc.kinds.tabular.kind``) does not import the search, its figures and matplotlib."""
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _WHERE:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return getattr(importlib.import_module(f"{__name__}.{_WHERE[name]}"), name)

@@ -7,15 +7,13 @@ evolve/test/compile/simplify`` do with one lives here, found through ``dtcc.kind
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 from rich.console import Console
 from rich.table import Table
 
-from dtcc.config import RunSettings
 from dtcc.errors import ConfigError
-from dtcc.kinds.overrides import overridden
+from dtcc.kinds.configured import Configured, configure_toml
 from dtcc.kinds.registry import (
     Artifact,
     RunKind,
@@ -27,7 +25,7 @@ from dtcc.kinds.registry import (
 )
 
 if TYPE_CHECKING:
-    from dtcc.kinds.tabular.config import TabularConfig
+    from dtcc.kinds.tabular.config import TabularConfig  # noqa: F401 (a string in a base class)
     from dtcc.kinds.tabular.finish import TabularOutcome
     from dtcc.run import Reporter, RunDir, RunOutcome
 
@@ -37,17 +35,8 @@ SCOPE = "every row of the table, training rows included"
 """What ``--data`` scores: a policy file does not record which rows its run held out."""
 
 
-@dataclass(frozen=True)
-class TabularRun:
+class TabularRun(Configured["TabularConfig"]):
     """A resolved tabular config, ready to run."""
-
-    config: TabularConfig
-    scheduler: str | None
-
-    @property
-    def run(self) -> RunSettings:
-        """The shared ``[run]`` settings."""
-        return self.config.run
 
     def search(self, run_dir: RunDir, *, resume: bool, force: bool,
                reporter: Reporter) -> RunOutcome[Any]:
@@ -68,11 +57,7 @@ def _configure(request: RunRequest) -> TabularRun:
     """The tabular TOML with the command line's ``[run]`` overrides."""
     from dtcc.kinds.tabular.config import load_tabular_config
 
-    if request.config is None:
-        raise ConfigError("dtcc evolve", "a tabular run needs its CONFIG.toml")
-    cfg = load_tabular_config(request.config)
-    cfg = replace(cfg, run=overridden(cfg.run, request))
-    return TabularRun(replace(cfg, run=replace(cfg.run, scheduler=None)), cfg.run.scheduler)
+    return TabularRun(*configure_toml(request, load_tabular_config, "tabular"))
 
 
 def score_table(artifact: Artifact, data: Any) -> dict[str, Any]:

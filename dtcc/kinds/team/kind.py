@@ -7,37 +7,26 @@ through ``dtcc.kinds.registry``.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 from rich.console import Console
 from rich.table import Table
 
-from dtcc.config import RunSettings
 from dtcc.errors import ConfigError
-from dtcc.kinds.overrides import overridden
+from dtcc.kinds.configured import Configured, configure_toml
 from dtcc.kinds.registry import Artifact, RunKind, RunRequest, SimplifyRequest, TestRequest
 from dtcc.kinds.team.files import KEYS, TEAM_FORMAT
 from dtcc.validate import check_int
 
 if TYPE_CHECKING:
-    from dtcc.kinds.team.config import TeamConfig
+    from dtcc.kinds.team.config import TeamConfig  # noqa: F401 (a string in a base class)
     from dtcc.run import Reporter, RunDir, RunOutcome
 
 __all__ = ["KIND", "TeamRun"]
 
 
-@dataclass(frozen=True)
-class TeamRun:
+class TeamRun(Configured["TeamConfig"]):
     """A resolved team config, ready to run."""
-
-    config: TeamConfig
-    scheduler: str | None
-
-    @property
-    def run(self) -> RunSettings:
-        """The shared ``[run]`` settings."""
-        return self.config.run
 
     def search(self, run_dir: RunDir, *, resume: bool, force: bool,
                reporter: Reporter) -> RunOutcome[Any]:
@@ -62,11 +51,7 @@ def _configure(request: RunRequest) -> TeamRun:
     """The team TOML with the command line's ``[run]`` overrides."""
     from dtcc.kinds.team.config import load_team_config
 
-    if request.config is None:
-        raise ConfigError("dtcc evolve", "a team run needs its CONFIG.toml")
-    cfg = load_team_config(request.config)
-    cfg = replace(cfg, run=overridden(cfg.run, request))
-    return TeamRun(replace(cfg, run=replace(cfg.run, scheduler=None)), cfg.run.scheduler)
+    return TeamRun(*configure_toml(request, load_team_config, "team"))
 
 
 def _table(metrics: dict[str, float], title: str) -> Table:

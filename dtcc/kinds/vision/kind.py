@@ -8,36 +8,26 @@ what ``dtcc evolve/test/compile/simplify`` do with one lives here, found through
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from typing import TYPE_CHECKING, Any
 
 from rich.console import Console
 from rich.table import Table
 
-from dtcc.config import RunSettings
 from dtcc.errors import ConfigError
-from dtcc.kinds.overrides import overridden
+from dtcc.kinds.configured import Configured, configure_toml
 from dtcc.kinds.registry import Artifact, RunKind, RunRequest, SimplifyRequest, TestRequest, section
 from dtcc.validate import check_int
 
 if TYPE_CHECKING:
-    from dtcc.kinds.vision.config import VisionConfig
+    from dtcc.kinds.vision.config import VisionConfig  # noqa: F401 (a string in a base class)
     from dtcc.run import Reporter, RunDir, RunOutcome
 
 __all__ = ["KIND", "VisionRun"]
 
 
-@dataclass(frozen=True)
-class VisionRun:
+class VisionRun(Configured["VisionConfig"]):
     """A resolved vision config, ready to run."""
-
-    config: VisionConfig
-    scheduler: str | None
-
-    @property
-    def run(self) -> RunSettings:
-        """The shared ``[run]`` settings."""
-        return self.config.run
 
     def search(self, run_dir: RunDir, *, resume: bool, force: bool,
                reporter: Reporter) -> RunOutcome[Any]:
@@ -74,11 +64,7 @@ def _configure(request: RunRequest) -> VisionRun:
     """The vision TOML with the command line's ``[run]`` overrides."""
     from dtcc.kinds.vision.config import load_vision_config
 
-    if request.config is None:
-        raise ConfigError("dtcc evolve", "a vision run needs its CONFIG.toml")
-    cfg = load_vision_config(request.config)
-    cfg = replace(cfg, run=overridden(cfg.run, request))
-    return VisionRun(replace(cfg, run=replace(cfg.run, scheduler=None)), cfg.run.scheduler)
+    return VisionRun(*configure_toml(request, load_vision_config, "vision"))
 
 
 def _test(artifact: Artifact, request: TestRequest) -> dict[str, Any]:

@@ -39,7 +39,7 @@ from dtcc.kinds.team.native.rules import (
 from dtcc.tasks.battlefield_features import BIN, N_FEATURES
 
 __all__ = ["Engine", "agent_features", "features_many", "minimaps", "minstd_next",
-           "minstd_state", "new_state", "observe", "observe_many", "reset", "step"]
+           "minstd_state", "new_state", "occupants", "observe", "observe_many", "reset", "step"]
 
 # columns of the int64 agent table
 X, Y, GROUP, DEAD, LISTED, OP, OBJ = range(7)
@@ -53,9 +53,10 @@ WALL: Final = -2
 EMPTY: Final = -1
 _M: Final = MINSTD_M
 _A: Final = 16807
-_CELLS_R = np.array([4, 6, 6, 8, 5, 5, 5, 6, 6, 7, 7, 7], dtype=np.int64)
-_CELLS_C = np.array([6, 4, 8, 6, 5, 6, 7, 5, 7, 5, 6, 7], dtype=np.int64)
-"""View cells of features 0–11 (two squares above, left, right, below; the 8 neighbours)."""
+_CELLS_R = np.array([4, 6, 6, 8, 5, 5, 5, 6, 6, 7, 7, 7, 5, 5, 5, 6, 6, 7, 7, 7], dtype=np.int64)
+_CELLS_C = np.array([6, 4, 8, 6, 5, 6, 7, 5, 7, 5, 6, 7, 5, 6, 7, 5, 7, 5, 6, 7], dtype=np.int64)
+"""View cells of features 0–11 (obstacle two squares above, left, right, below; in the 8
+neighbours), then of features 26–33 (enemy in the 8 neighbours)."""
 
 
 @njit(cache=True)
@@ -82,7 +83,7 @@ def minstd_state(seed: int) -> int:
     return state if state != 0 else 1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _clear_dead(ag: Any, reward: Any, numbers: Any) -> None:
     """magent2's ``clear_dead``: the dead leave the groups, the others start a new step."""
     for i in range(ag.shape[0]):
@@ -95,13 +96,13 @@ def _clear_dead(ag: Any, reward: Any, numbers: Any) -> None:
             ag[i, OP], ag[i, OBJ] = 0, -1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def minstd_next(x: int) -> int:
     """The next state (and output) of ``minstd_rand0``: ``16807·x mod (2³¹ − 1)``."""
     return (x * _A) % _M
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _shuffle(order: Any, n: int, misc: Any) -> None:
     """``GridWorld::step``'s shuffle: ``j = minstd_rand0() % (i + 1)``, swap, for each i."""
     x = misc[M_RNG]
@@ -112,7 +113,7 @@ def _shuffle(order: Any, n: int, misc: Any) -> None:
     misc[M_RNG] = x
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _attack(i: int, k: int, cell: Any, ag: Any, hp: Any, reward: Any, numbers: Any,
             attacks: Any) -> None:
     """Agent ``i`` attacks its ``k``-th neighbour (``Map::get_attack_obj``, ``do_attack``)."""
@@ -140,7 +141,7 @@ def _attack(i: int, k: int, cell: Any, ag: Any, hp: Any, reward: Any, numbers: A
     reward[i] = reward[i] + (gain + numbers[P_ATTACK])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _move(i: int, k: int, cell: Any, ag: Any, moves: Any) -> None:
     """``Map::do_move``: jump to the target square if it is inside, not a wall, not taken."""
     nx, ny = ag[i, X] + moves[k, 0], ag[i, Y] + moves[k, 1]
@@ -155,7 +156,7 @@ def _move(i: int, k: int, cell: Any, ag: Any, moves: Any) -> None:
         ag[i, OP], ag[i, OBJ] = OP_COLLIDE, o
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _effective(ag: Any, misc: Any, actions: Any, acts: Any) -> None:
     """The actions magent2 applies: ``actions``, except at the first step of an episode.
 
@@ -216,27 +217,46 @@ def step(cell: Any, ag: Any, hp: Any, reward: Any, misc: Any, numbers: Any, move
     return misc[M_DONE] != 0
 
 
-@njit(cache=True)
-def minimaps(ag: Any, size: int, out: Any) -> None:
+@njit(cache=True, inline="always")
+def minimaps(ag: Any, size: int, out: Any, counts: Any, sums: Any) -> None:
     """``out[g]``: the 13×13 share of group ``g``'s listed agents per 7×7 bin (float32).
 
     Listed, not live: magent2 counts the agents that died in this step too (they are cleared
-    after the observations), at their last square, and divides by the same count.
+    after the observations), at their last square, and divides by the same count: float32
+    count / float32 total, as its ``minimap.at(..) /= total_ct``. Also ``sums[g, 0, k]``,
+    the map's cells in rows ``< k`` and ``sums[g, 1, k]`` in columns ``< k``, as doubles:
+    every such sum is exact (the cells are multiples of 2⁻²⁷ below 2, see
+    ``dtcc.tasks.battlefield_features._densities``), so a half-plane is a difference of two
+    prefixes and equals the feature stage's cell-by-cell sum bit for bit. Only the bins
+    that hold agents are touched; ``counts`` is int scratch of ``out``'s shape.
     """
     side = out.shape[1]
     scale = (size + side - 1) // side
     out[:] = 0
-    total = np.zeros(2, dtype=np.int64)
+    counts[:] = 0
+    sums[:] = 0.0
+    total0 = total1 = 0
     for i in range(ag.shape[0]):
         if ag[i, LISTED] != 0:
-            g = ag[i, GROUP]
-            out[g, ag[i, Y] // scale, ag[i, X] // scale] += np.float32(1.0)
-            total[g] += 1
+            counts[ag[i, GROUP], ag[i, Y] // scale, ag[i, X] // scale] += 1
+            if ag[i, GROUP] == 0:
+                total0 += 1
+            else:
+                total1 += 1
+    for i in range(ag.shape[0]):
+        g, r, c = ag[i, GROUP], ag[i, Y] // scale, ag[i, X] // scale
+        if ag[i, LISTED] == 0 or counts[g, r, c] == 0:
+            continue
+        total = total0 if g == 0 else total1
+        value = np.float32(counts[g, r, c]) / np.float32(total)
+        out[g, r, c] = value
+        counts[g, r, c] = 0
+        sums[g, 0, r + 1] += np.float64(value)
+        sums[g, 1, c + 1] += np.float64(value)
     for g in range(2):
-        if total[g] > 0:
-            for r in range(side):
-                for c in range(side):
-                    out[g, r, c] = out[g, r, c] / np.float32(total[g])
+        for k in range(side):
+            sums[g, 0, k + 1] += sums[g, 0, k]
+            sums[g, 1, k + 1] += sums[g, 1, k]
 
 
 @njit(cache=True)
@@ -274,109 +294,133 @@ def observe(cell: Any, ag: Any, hp: Any, numbers: Any, mask: Any, maps: Any, a: 
     out[:, :, 8] = np.float32(ag[a, Y]) / np.float32(size_y)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _own_bin(coordinate: int, size: int, width: float) -> int:
     """The feature stage's own-bin rule on the observation's float32 coordinate."""
     value = np.float64(np.float32(coordinate) / np.float32(size))
     return min(max(int(value / width + 1e-4), 0), 12)
 
 
-@njit(cache=True)
-def _density(maps: Any, j: int, sx: int, sy: int, own: float, bx: int, by: int, out: Any,
-             at: int) -> None:
-    """Above, left, same, right, below of one minimap as the agent sees it (+1 at its bin)."""
-    above = left = right = below = 0.0
+@njit(cache=True, inline="always")
+def _density(maps: Any, sums: Any, j: int, sx: int, sy: int, own: float, bx: int, by: int,
+             out: Any, at: int) -> None:
+    """Above, left, same, right, below of minimap ``j`` as the agent sees it (+1 at its bin).
+
+    The agent's +1 marker is the float32 sum magent2 writes; it enters a half-plane as the
+    exact difference it makes to that cell.
+    """
     side = maps.shape[1]
-    for r in range(side):
-        for c in range(side):
-            v32 = maps[j, r, c]
-            if r == sy and c == sx:
-                v32 = v32 + np.float32(1.0)
-            v = np.float64(v32)
-            if r < by:
-                above += v
-            elif r > by:
-                below += v
-            if c < bx:
-                left += v
-            elif c > bx:
-                right += v
-    same = maps[j, by, bx]
-    if by == sy and bx == sx:
-        same = same + np.float32(1.0)
+    base = maps[j, sy, sx]
+    marked = base + np.float32(1.0)
+    delta = np.float64(marked) - np.float64(base)
+    rows, cols = sums[j, 0], sums[j, 1]
+    above, below = rows[by], rows[side] - rows[by + 1]
+    left, right = cols[bx], cols[side] - cols[bx + 1]
+    if sy < by:
+        above += delta
+    elif sy > by:
+        below += delta
+    if sx < bx:
+        left += delta
+    elif sx > bx:
+        right += delta
+    same = marked if by == sy and bx == sx else maps[j, by, bx]
     out[at], out[at + 1], out[at + 3], out[at + 4] = above, left, right, below
     out[at + 2] = max(np.float64(same) - own, 0.0)
 
 
-@njit(cache=True)
-def _near(cell: Any, ag: Any, hp: Any, a: int, r: int, c: int, half: int) -> int:
-    """What view cell ``(r, c)`` of agent ``a`` shows: 0 nothing, 1 obstacle, 2 enemy."""
-    x, y = ag[a, X] + c - half, ag[a, Y] + r - half
-    if x < 0 or y < 0 or x >= cell.shape[1] or y >= cell.shape[0]:
-        return 0
-    o = cell[y, x]
-    if o == WALL:
-        return 1
-    if o < 0 or hp[o] <= np.float32(0.0):
-        return 0
-    return 1 if ag[o, GROUP] == ag[a, GROUP] else 2
+@njit(cache=True, inline="always")
+def occupants(ag: Any, hp: Any, numbers: Any, out: Any) -> None:
+    """``out[v + 2]``: what a square holding ``cell`` value ``v`` shows in the view.
 
-
-@njit(cache=True)
-def agent_features(cell: Any, ag: Any, hp: Any, mask: Any, maps: Any, a: int, allies: int,
-                   enemies: int, width: float, out: Any) -> None:
-    """Agent ``a``'s 34 features straight from the state, equal to the feature stage's.
-
-    The same doubles as ``dtcc.tasks.battlefield_kernel.features_into`` on :func:`observe`'s
-    observation (the tests check it bit for bit), without writing the observation: the
-    minimap cells are the same float32 values summed in the same order, the local counts
-    are the live enemies inside the view circle. ``width`` is the feature stage's ``BIN``.
+    2 a wall, 3 nothing, else the group of the agent there, if its hp channel
+    (hp / full) is above 0 as the feature stage asks (3 otherwise). One table a step makes
+    each agent's 20 neighbour reads branch-free lookups.
     """
+    out[0], out[1] = 2, 3
+    for o in range(ag.shape[0]):
+        seen = ag[o, LISTED] != 0 and ag[o, DEAD] == 0 and hp[o] / numbers[P_HP] > 0
+        out[o + 2] = ag[o, GROUP] if seen else 3
+
+
+@njit(cache=True, inline="always")
+def _near(cell: Any, occ: Any, ax: int, ay: int, r: int, c: int) -> int:
+    """The :func:`occupants` class of view cell ``(r, c)`` (top-left at ``ax, ay``)."""
+    x, y = ax + c, ay + r
+    if x < 0 or y < 0 or x >= cell.shape[1] or y >= cell.shape[0]:
+        return 3
+    return occ[cell[y, x] + 2]
+
+
+@njit(cache=True, inline="always")
+def _local(ag: Any, occ: Any, mask: Any, a: int, enemies: int, out: Any) -> None:
+    """Features 22–25: live enemies in view rows/columns above, left, right, below."""
     half = mask.shape[0] // 2
-    for k in range(12):
-        out[k] = 1.0 if _near(cell, ag, hp, a, _CELLS_R[k], _CELLS_C[k], half) == 1 else 0.0
-    size = cell.shape[1]
-    scale = (size + mask.shape[0] - 1) // mask.shape[0]
-    sx, sy = ag[a, X] // scale, ag[a, Y] // scale
-    bx, by = _own_bin(ag[a, X], size, width), _own_bin(ag[a, Y], cell.shape[0], width)
-    g = ag[a, GROUP]
-    mates = max(np.float64(allies), 1.0)
-    _density(maps, g, sx, sy, 1.0 + 1.0 / mates, bx, by, out, 12)
-    _density(maps, 1 - g, sx, sy, 1.0, bx, by, out, 17)
+    foe = 1 - ag[a, GROUP]
     up = lt = rt = dn = 0
     for o in range(ag.shape[0]):
-        if ag[o, LISTED] == 0 or ag[o, DEAD] != 0 or ag[o, GROUP] == g:
+        if occ[o + 2] != foe:
             continue
         dc, dr = ag[o, X] - ag[a, X], ag[o, Y] - ag[a, Y]
-        if -half <= dr <= half and -half <= dc <= half and mask[dr + half, dc + half] != 0 \
-                and hp[o] > np.float32(0.0):
+        if -half <= dr <= half and -half <= dc <= half and mask[dr + half, dc + half] != 0:
             up += dr < 0
             dn += dr > 0
             lt += dc < 0
             rt += dc > 0
     divisor = max(np.float64(enemies), 1.0)
     out[22], out[23], out[24], out[25] = up / divisor, lt / divisor, rt / divisor, dn / divisor
-    for k in range(8):
-        seen = _near(cell, ag, hp, a, _CELLS_R[k + 4], _CELLS_C[k + 4], half)
-        out[26 + k] = 1.0 if seen == 2 else 0.0
+
+
+@njit(cache=True, inline="always")
+def agent_features(cell: Any, ag: Any, occ: Any, mask: Any, maps: Any, sums: Any, a: int,
+                   allies: int, enemies: int, width: float, out: Any) -> None:
+    """Agent ``a``'s 34 features straight from the state, equal to the feature stage's.
+
+    The same doubles as ``dtcc.tasks.battlefield_kernel.features_into`` on :func:`observe`'s
+    observation (the tests check it bit for bit), without writing the observation: the
+    minimap cells are the same float32 values, their sums exact (``sums`` is
+    :func:`minimaps` of this step), the squares are read through ``occ``
+    (:func:`occupants`), the local counts are the live enemies inside the view circle.
+    ``width`` is the feature stage's ``BIN``.
+    """
+    half = mask.shape[0] // 2
+    g = ag[a, GROUP]
+    ax, ay = ag[a, X] - half, ag[a, Y] - half
+    for k in range(20):
+        seen = _near(cell, occ, ax, ay, _CELLS_R[k], _CELLS_C[k])
+        if k < 12:
+            out[k] = 1.0 if seen == 2 or seen == g else 0.0
+        else:
+            out[k + 14] = 1.0 if seen == 1 - g else 0.0
+    size = cell.shape[1]
+    scale = (size + mask.shape[0] - 1) // mask.shape[0]
+    sx, sy = ag[a, X] // scale, ag[a, Y] // scale
+    bx, by = _own_bin(ag[a, X], size, width), _own_bin(ag[a, Y], cell.shape[0], width)
+    mates = max(np.float64(allies), 1.0)
+    _density(maps, sums, g, sx, sy, 1.0 + 1.0 / mates, bx, by, out, 12)
+    _density(maps, sums, 1 - g, sx, sy, 1.0, bx, by, out, 17)
+    _local(ag, occ, mask, a, enemies, out)
 
 
 @njit(cache=True)
 def observe_many(cell: Any, ag: Any, hp: Any, numbers: Any, mask: Any, maps: Any,
-                 agents: Any, out: Any) -> None:
+                 counts: Any, sums: Any, agents: Any, out: Any) -> None:
     """:func:`observe` for ``agents[k]`` into ``out[k]``, the minimaps made once."""
-    minimaps(ag, cell.shape[1], maps)
+    minimaps(ag, cell.shape[1], maps, counts, sums)
     for k in range(agents.shape[0]):
         observe(cell, ag, hp, numbers, mask, maps, agents[k], out[k])
 
 
 @njit(cache=True)
-def features_many(cell: Any, ag: Any, hp: Any, mask: Any, maps: Any, agents: Any,
-                  allies: int, enemies: int, width: float, out: Any) -> None:
-    """:func:`agent_features` for ``agents[k]`` into ``out[k]``, the minimaps made once."""
-    minimaps(ag, cell.shape[1], maps)
+def features_many(cell: Any, ag: Any, hp: Any, numbers: Any, mask: Any, maps: Any,
+                  counts: Any, sums: Any, occ: Any, agents: Any, allies: int, enemies: int,
+                  width: float, out: Any) -> None:
+    """:func:`agent_features` for ``agents[k]`` into ``out[k]``, the tables made once."""
+    minimaps(ag, cell.shape[1], maps, counts, sums)
+    occupants(ag, hp, numbers, occ)
     for k in range(agents.shape[0]):
-        agent_features(cell, ag, hp, mask, maps, agents[k], allies, enemies, width, out[k])
+        agent_features(cell, ag, occ, mask, maps, sums, agents[k], allies, enemies, width,
+                       out[k])
 
 
 Ints = NDArray[np.int64]
@@ -396,7 +440,10 @@ def new_state(rules: Rules, layout: Layout) -> dict[str, NDArray[Any]]:
             "attacks": np.array(rules.attacks, dtype=np.int64),
             "mask": view_mask(rules.view_radius), "order": np.zeros(n, dtype=np.int64),
             "acts": np.zeros(n, dtype=np.int64),
-            "maps": np.zeros((2, 13, 13), dtype=np.float32)}
+            "maps": np.zeros((2, 13, 13), dtype=np.float32),
+            "sums": np.zeros((2, 2, 14), dtype=np.float64),
+            "counts": np.zeros((2, 13, 13), dtype=np.int64),
+            "occ": np.zeros(n + 2, dtype=np.int64)}
 
 
 class Engine:
@@ -458,7 +505,8 @@ class Engine:
         """``(len(agents), 13, 13, 9)`` raw observations of the given agents."""
         s, ids = self.s, np.asarray(agents, dtype=np.int64)
         out = np.zeros((len(ids), 13, 13, 9), dtype=np.float32)
-        observe_many(s["cell"], s["ag"], s["hp"], s["numbers"], s["mask"], s["maps"], ids, out)
+        observe_many(s["cell"], s["ag"], s["hp"], s["numbers"], s["mask"], s["maps"], s["counts"],
+                     s["sums"], ids, out)
         return out
 
     def features(self, agents: NDArray[np.integer], allies: int,
@@ -466,6 +514,6 @@ class Engine:
         """``(len(agents), 34)`` features of the given agents with the two live counts."""
         s, ids = self.s, np.asarray(agents, dtype=np.int64)
         out = np.zeros((len(ids), N_FEATURES), dtype=np.float64)
-        features_many(s["cell"], s["ag"], s["hp"], s["mask"], s["maps"], ids, allies, enemies,
-                      BIN, out)
+        features_many(s["cell"], s["ag"], s["hp"], s["numbers"], s["mask"], s["maps"],
+                      s["counts"], s["sums"], s["occ"], ids, allies, enemies, BIN, out)
         return out

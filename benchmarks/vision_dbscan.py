@@ -22,8 +22,9 @@ from dtcc.kinds.vision.behaviour import representatives, tree_behaviour, vision_
 from dtcc.kinds.vision.cmaes import KernelCMA
 from dtcc.kinds.vision.config import from_dict
 from dtcc.kinds.vision.gp import TreeGP
-from dtcc.kinds.vision.run import _CMA, _GP, _SAMPLES, gp_params, record_frames, rng
+from dtcc.kinds.vision.run import gp_params, record_frames
 from dtcc.kinds.vision.stage import VisionStage, quantise
+from dtcc.run.seeds import generator
 
 GAMES = ("PongNoFrameskip-v4", "BowlingNoFrameskip-v4", "BoxingNoFrameskip-v4")
 
@@ -43,9 +44,9 @@ def measure(game: str, seed: int = 0) -> dict[str, object]:
     config = from_dict({"task": {"kind": "vision", "env": game}, "run": {"seed": seed}})
     frames = record_frames(config)
     cma, gp = KernelCMA(150, 50, 0.1), TreeGP(gp_params(config))
-    stages = [VisionStage(quantise(x, 2)) for x in cma.ask(rng(seed, _CMA, 0))]
-    trees = gp.ask(rng(seed, _GP, 0))
-    samples = rng(seed, _SAMPLES).integers(0, 92, size=(100, 4))
+    stages = [VisionStage(quantise(x, 2)) for x in cma.ask(generator(seed, "cma", 0))]
+    trees = gp.ask(generator(seed, "gp", 0))
+    samples = generator(seed, "behaviour_samples").integers(0, 92, size=(100, 4))
     n_actions = gp.params.n_actions
     vis = np.stack([vision_behaviour(s, frames) for s in stages])
     tre = np.stack([tree_behaviour(t, samples, n_actions) for t in trees])

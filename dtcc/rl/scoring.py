@@ -7,11 +7,12 @@ import numpy as np
 from dtcc.errors import PolicyError
 from dtcc.policy import Policy
 from dtcc.rl import TestResult, make_evaluator
+from dtcc.run.seeds import key
 from dtcc.tasks import TaskSpec, get_task
 
 __all__ = ["TEST_SPAWN_KEY", "check_fits", "policy_task", "test_policy"]
 
-TEST_SPAWN_KEY = (2,)
+TEST_SPAWN_KEY = key("test")
 """Spawn key of the test stream under the run's ``SeedSequence(seed)``."""
 
 

@@ -20,8 +20,6 @@ from concurrent.futures import Executor
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-import numpy as np
-
 from dtcc.config import RunConfig
 from dtcc.ge import GrammaticalEvolution
 from dtcc.grammar import Grammar
@@ -43,11 +41,11 @@ from dtcc.kinds.workspace import task_for
 from dtcc.rl import INVALID_FITNESS, ActionTable
 from dtcc.rl.coevo_params import CoevoParams
 from dtcc.run import Reporter, RunDir, RunOutcome, Saved, map_jobs
+from dtcc.run.seeds import generator, sequence
 
 __all__ = ["KIND", "coevolve", "with_coevo"]
 
 KIND = "coevolution"
-_GE, _PAIR, _UMDA, _PAIRING = 0, 1, 3, 4
 
 
 def with_coevo(config: RunConfig) -> RunConfig:
@@ -60,10 +58,6 @@ def _expected_pairs(n_trees: int, n_sets: int, n_pairs: int) -> int:
     missing_trees = n_trees * (1 - 1 / n_trees) ** n_pairs
     missing_sets = n_sets * (1 - 1 / n_sets) ** (n_pairs + missing_trees)
     return int(round(n_pairs + missing_trees + missing_sets))
-
-
-def _rng(seed: int, *key: int) -> np.random.Generator:
-    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=key))
 
 
 def _update_best(best: Best | None, pairs: list[Pair], results: list[Evaluation],
@@ -101,12 +95,12 @@ class CoevoGenerations:
     def step(self, executor: Executor, on_result: Callable[[int], None]) -> dict[str, Any]:
         """Ask both, pair, evaluate, average, tell both."""
         seed, index = self.config.run.seed, self.ge.next_rng_index
-        genotypes = self.ge.asked(_rng(seed, _GE, index))
-        sets = self.umda.ask(_rng(seed, _UMDA, index))
+        genotypes = self.ge.asked(generator(seed, "search", index))
+        sets = self.umda.ask(generator(seed, "umda", index))
         mapped = [self.mapper(g) for g in genotypes]
         pairs = make_pairs(len(genotypes), len(sets), self.params.n_pairs,
-                           _rng(seed, _PAIRING, index))
-        jobs = [Job.of(mapped[t], np.random.SeedSequence(seed, spawn_key=(_PAIR, index, p)),
+                           generator(seed, "coevo_pairing", index))
+        jobs = [Job.of(mapped[t], sequence(seed, "evaluation", index, p),
                     sets[s]) for p, (t, s) in enumerate(pairs)]
         results: list[Evaluation] = map_jobs(executor, jobs, on_result=on_result)
         tree_fitness, set_fitness = pair_fitness(

@@ -19,8 +19,6 @@ from concurrent.futures import Executor
 from dataclasses import dataclass, field
 from typing import Any
 
-import numpy as np
-
 from dtcc.config import RunConfig
 from dtcc.errors import ConfigError
 from dtcc.ge import GrammaticalEvolution
@@ -39,11 +37,11 @@ from dtcc.kinds.episodic import (
 from dtcc.kinds.workspace import task_for
 from dtcc.rl.episodes import SeedKey
 from dtcc.run import Reporter, RunDir, RunOutcome, Saved, map_jobs
+from dtcc.run.seeds import generator, key
 
 __all__ = ["KIND", "RunOutcome", "evolve"]
 
 KIND = "discrete"
-_GE, _INDIVIDUAL = 0, 1
 
 
 @dataclass
@@ -66,10 +64,10 @@ class DiscreteGenerations:
     def step(self, executor: Executor, on_result: Callable[[int], None]) -> dict[str, Any]:
         """Ask, map, evaluate, tell; keep the best individual."""
         index, seed = self.ge.next_rng_index, self.config.run.seed
-        rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(_GE, index)))
+        rng = generator(seed, "search", index)
         genotypes = self.ge.asked(rng)
         mapped = [self.mapper(g) for g in genotypes]
-        jobs = [Job.of(m, SeedKey(seed, (_INDIVIDUAL, index, i)))
+        jobs = [Job.of(m, SeedKey(seed, key("evaluation", index, i)))
                 for i, m in enumerate(mapped)]
         results: list[Evaluation] = map_jobs(executor, jobs, on_result=on_result)
         self.ge.tell([r.fitness for r in results])

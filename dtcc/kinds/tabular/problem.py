@@ -27,12 +27,13 @@ from dtcc.kinds.tabular.objectives import NO_SCORE, Data, aggregate, fold_scores
 from dtcc.kinds.tabular.vector import leaf_ids, predict
 from dtcc.metrics import complexity
 from dtcc.passes import merge
+from dtcc.run.seeds import key
 from dtcc.tasks.tabular import TabularTask, input_names
 
 __all__ = ["FOLD_SPAWN_KEY", "TableEvaluator", "Part", "Prepared", "encode", "numeric_predictions",
            "prepare"]
 
-FOLD_SPAWN_KEY = (3,)
+FOLD_SPAWN_KEY = key("folds")
 """``SeedSequence(seed, spawn_key=(3,))`` draws the folds; GE uses ``(0, generation)``."""
 
 Floats = NDArray[np.float64]

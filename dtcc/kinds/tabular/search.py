@@ -25,6 +25,7 @@ from dtcc.errors import ConfigError
 from dtcc.ge import as_population, one_point, random_population, replace_parents, uniform_mutation
 from dtcc.kinds.tabular.config import SearchSettings
 from dtcc.kinds.tabular.nsga2 import best_wise, crowded_tournament, survivors
+from dtcc.run.seeds import generator
 
 __all__ = ["STATE_FORMAT", "ScoredPopulation", "TableSearch", "TableSettings", "breed",
            "generation_rng", "initial", "merge"]
@@ -32,12 +33,11 @@ __all__ = ["STATE_FORMAT", "ScoredPopulation", "TableSearch", "TableSettings", "
 STATE_FORMAT = "dtcc.kinds.tabular.search/1"
 Ints = NDArray[np.int64]
 Floats = NDArray[np.float64]
-_GE = 0
 
 
 def generation_rng(seed: int, generation: int) -> np.random.Generator:
     """The generator that breeds ``generation`` (0 draws the initial population)."""
-    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(_GE, generation)))
+    return generator(seed, "search", generation)
 
 
 @dataclass(frozen=True)

@@ -35,16 +35,12 @@ from dtcc.kinds.team.evaluate import INVALID, TeamJob, TeamResult, factory
 from dtcc.kinds.workspace import resolve_grammar
 from dtcc.run import Reporter, RunDir, RunOutcome, Saved, map_jobs
 from dtcc.run.plan import Plan, run_plan
+from dtcc.run.seeds import generator, sequence
 from dtcc.tasks.battlefield import MultiAgentTask, get_task
 
 __all__ = ["KIND", "TeamGenerations", "evolve_team", "team_grammar"]
 
 KIND = "team"
-_GE, _TEAM, _ADOPT = 0, 1, 4
-
-
-def _rng(seed: int, *key: int) -> np.random.Generator:
-    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=key))
 
 
 def team_grammar(config: TeamConfig, task: MultiAgentTask) -> Grammar:
@@ -79,16 +75,16 @@ class TeamGenerations:
     def step(self, executor: Executor, on_result: Callable[[int], None]) -> dict[str, Any]:
         """Ask every population, evaluate the teams, adopt, tell, keep the bests."""
         seed, index = self.config.run.seed, self.done()
-        genos = [pop.asked(_rng(seed, _GE, k, index)) for k, pop in enumerate(self.pops)]
+        genos = [pop.asked(generator(seed, "search", k, index)) for k, pop in enumerate(self.pops)]
         mapped = [[_text(self.mapper(g)) for g in row] for row in genos]
         jobs = [TeamJob(self._team(mapped, i),
-                        np.random.SeedSequence(seed, spawn_key=(_TEAM, index, i)),
+                        sequence(seed, "evaluation", index, i),
                         self.config.team.episodes) for i in range(self.config.ge.n_p)]
         results: list[TeamResult] = map_jobs(executor, jobs, on_result=on_result)
         fitness = self._fitness(results, mapped)
         self._remember(genos, mapped, results, fitness, index)
         if not self.single and self.config.team.adoption and index > 0:
-            self._adopt(genos, fitness, _rng(seed, _ADOPT, index))
+            self._adopt(genos, fitness, generator(seed, "adoption", index))
         for pop, values in zip(self.pops, fitness, strict=True):
             pop.tell(values)
         return _row(fitness, results)

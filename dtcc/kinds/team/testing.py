@@ -11,7 +11,6 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import replace
-from typing import Final
 
 import numpy as np
 
@@ -23,10 +22,10 @@ from dtcc.kinds.team.files import KEYS
 from dtcc.kinds.team.iql import IQLParams, Learner
 from dtcc.kinds.team.team import Team
 from dtcc.kinds.team.tree import FlatTree
+from dtcc.run.seeds import sequence
 
-__all__ = ["KEYS", "TEST_KEY", "summarise", "test_random", "test_team", "with_coverage"]
+__all__ = ["KEYS", "summarise", "test_random", "test_team", "with_coverage"]
 
-TEST_KEY: Final = 2
 
 
 class Counting(Learner):
@@ -81,7 +80,7 @@ def test_team(team: Team, episodes: int = 100, seed: int = 0,
     evaluator = _evaluator(team, max_cycles)
     try:
         members, counters = _members(team)
-        stream = np.random.SeedSequence(seed, spawn_key=(TEST_KEY,))
+        stream = sequence(seed, "test")
         results = evaluator.play(members, stream, episodes, learn=False)
     finally:
         evaluator.close()
@@ -95,7 +94,7 @@ def test_random(team: Team, episodes: int = 100, seed: int = 0,
     evaluator = _evaluator(team, max_cycles)
     try:
         members = [Member(None, None) for _ in team.agents]
-        stream = np.random.SeedSequence(seed, spawn_key=(TEST_KEY,))
+        stream = sequence(seed, "test")
         return summarise(evaluator.play(members, stream, episodes, learn=False))
     finally:
         evaluator.close()

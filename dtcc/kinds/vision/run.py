@@ -37,22 +37,17 @@ from dtcc.kinds.vision.gp import GPParams, TreeGP
 from dtcc.kinds.vision.stage import TAPS, VisionStage, quantise
 from dtcc.run import Reporter, RunDir, RunOutcome, Saved, map_jobs
 from dtcc.run.plan import Plan, run_plan
+from dtcc.run.seeds import generator, sequence
 from dtcc.tasks.atari import Frame, atari_task, make_env, run_episode
 
-__all__ = ["KIND", "BestPair", "VisionGenerations", "evolve_pipeline", "rng"]
+__all__ = ["KIND", "BestPair", "VisionGenerations", "episode_seeds", "evolve_pipeline"]
 
 KIND = "vision"
-_CMA, _GP, _PAIRING, _EPISODES, _RECORD, _SAMPLES, TEST = range(7)
 
 
-def rng(seed: int, *key: int) -> np.random.Generator:
-    """The generator of one purpose of a run (see the module docstring)."""
-    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=key))
-
-
-def episode_seeds(seed: int, key: tuple[int, ...], n: int) -> tuple[int, ...]:
-    """``n`` reset seeds drawn from the run's seed and a purpose key."""
-    state = np.random.SeedSequence(seed, spawn_key=key).generate_state(n)
+def episode_seeds(seed: int, purpose: str, n: int, *index: int) -> tuple[int, ...]:
+    """``n`` reset seeds drawn from the run's seed and a named stream (``dtcc.run.seeds``)."""
+    state = sequence(seed, purpose, *index).generate_state(n)
     return tuple(int(s) for s in state)
 
 
@@ -86,7 +81,7 @@ def record_frames(config: VisionConfig) -> list[Frame]:
     """``vision_samples`` frames of one random-action episode (the vision behaviour set)."""
     env = make_env(config.task.env)
     n_actions = atari_task(config.task.env).n_actions
-    draw = rng(config.run.seed, _RECORD)
+    draw = generator(config.run.seed, "behaviour_episode")
     frames: list[Frame] = []
     run_episode(env, lambda f: int(draw.integers(n_actions)),
                 int(draw.integers(2 ** 31)), config.clustering.record_steps,
@@ -150,14 +145,14 @@ class VisionGenerations:
         """Ask both, cluster, pair, evaluate the distinct representative pairs, tell both."""
         cfg, g = self.config, self.done()
         seed = cfg.run.seed
-        genomes = self.cma.ask(rng(seed, _CMA, g))
-        trees = self.gp.ask(rng(seed, _GP, g))
+        genomes = self.cma.ask(generator(seed, "cma", g))
+        trees = self.gp.ask(generator(seed, "gp", g))
         kernels = [quantise(x, cfg.vision.kernels) for x in genomes]
         stages = [VisionStage(q) for q in kernels]
         vis_rep, tree_rep, eps_v, eps_t = self._clusters(g, stages, trees)
-        pairs = make_pairs(cfg, len(stages), len(trees), rng(seed, _PAIRING, g))
+        pairs = make_pairs(cfg, len(stages), len(trees), generator(seed, "vision_pairing", g))
         distinct = list(dict.fromkeys((vis_rep[i], tree_rep[j]) for i, j in pairs))
-        seeds = episode_seeds(seed, (_EPISODES, g), cfg.fitness.episodes)
+        seeds = episode_seeds(seed, "vision_episodes", cfg.fitness.episodes, g)
         jobs = [PairJob(tuple(kernels[v].reshape(-1).tolist()), trees[t], seeds,
                         cfg.train_cap) for v, t in distinct]
         results: list[PairResult] = map_jobs(executor, jobs, on_result=on_result)
@@ -204,12 +199,13 @@ def build(config: VisionConfig, saved: Saved | None) -> VisionGenerations:
     dim, v = config.vision.kernels * TAPS, config.vision
     frames = record_frames(config)
     high = VisionStage(np.zeros((1, 5, 5, 3), dtype=np.int64)).out
-    samples = rng(config.run.seed, _SAMPLES).integers(
+    samples = generator(config.run.seed, "behaviour_samples").integers(
         0, high, size=(config.clustering.tree_samples, 2 * config.vision.kernels))
     if saved is None:
         return VisionGenerations(config, KernelCMA(dim, v.population, v.sigma),
                                  TreeGP(gp_params(config)), frames, samples)
-    settings = CMASettings(dim, v.population, v.sigma, lambda g: rng(config.run.seed, _CMA, g))
+    settings = CMASettings(dim, v.population, v.sigma,
+                           lambda g: generator(config.run.seed, "cma", g))
     cma = KernelCMA.from_state(settings, saved.part("cma"))
     gp = TreeGP.from_state(gp_params(config), saved.part("gp"))
     return VisionGenerations(config, cma, gp, frames, samples,

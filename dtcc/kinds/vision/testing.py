@@ -12,12 +12,11 @@ import statistics
 from collections.abc import Callable
 from typing import Any
 
-import numpy as np
-
 from dtcc.ir.nodes import Tree
 from dtcc.kinds.vision.evaluate import pipeline_act
-from dtcc.kinds.vision.run import TEST, episode_seeds
+from dtcc.kinds.vision.run import episode_seeds
 from dtcc.kinds.vision.stage import VisionStage
+from dtcc.run.seeds import generator
 from dtcc.tasks.atari import Frame, atari_task, make_env, run_episode
 
 __all__ = ["baseline_returns", "pipeline_returns", "summary"]
@@ -28,7 +27,7 @@ def _play(env_id: str, make_act: Callable[[int], Callable[[Frame], int]], episod
     env = make_env(env_id)
     try:
         return [run_episode(env, make_act(i), s, max_steps)[0]
-                for i, s in enumerate(episode_seeds(seed, (TEST,), episodes))]
+                for i, s in enumerate(episode_seeds(seed, "vision_test", episodes))]
     finally:
         env.close()
 
@@ -45,7 +44,7 @@ def baseline_returns(env_id: str, episodes: int, seed: int,
     n = atari_task(env_id).n_actions
 
     def make_act(i: int) -> Callable[[Frame], int]:
-        draw = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(TEST, 1, i)))
+        draw = generator(seed, "vision_test", 1, i)
         return lambda frame: int(draw.integers(n))
 
     return _play(env_id, make_act, episodes, seed, max_steps)

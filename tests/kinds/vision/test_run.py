@@ -13,9 +13,10 @@ from dtcc.errors import ConfigError
 from dtcc.kinds.vision.config import VisionConfig, from_dict, load_vision_config
 from dtcc.kinds.vision.finish import finish_pipeline
 from dtcc.kinds.vision.pipeline import pipeline_parts
-from dtcc.kinds.vision.run import evolve_pipeline, make_pairs, rng
+from dtcc.kinds.vision.run import evolve_pipeline, make_pairs
 from dtcc.policy import load
 from dtcc.run import RunDir
+from dtcc.run.seeds import generator
 
 TINY = {"task": {"kind": "vision", "env": "PongNoFrameskip-v4", "max_steps": 40},
         "vision": {"population": 4}, "tree": {"population": 4, "tournament": 2},
@@ -80,8 +81,8 @@ def test_finish_writes_a_loadable_pipeline_and_both_figures(tmp_path: Path) -> N
 
 
 def test_random_pairing_meets_every_individual() -> None:
-    pairs = make_pairs(replace(_config(), fitness=replace(_config().fitness, pairing="random",
-                                                          pairings=2)), 5, 3, rng(0, 2, 0))
+    config = replace(_config(), fitness=replace(_config().fitness, pairing="random", pairings=2))
+    pairs = make_pairs(config, 5, 3, generator(0, "vision_pairing", 0))
     assert len(pairs) == 10
     assert {v for v, _ in pairs} == set(range(5)) and {t for _, t in pairs} == set(range(3))
 

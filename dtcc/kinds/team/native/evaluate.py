@@ -1,0 +1,181 @@
+"""The native team evaluator: :class:`TeamEvaluator`'s results from one numba call.
+
+Same job, same result, same numbers: the episode seeds and every uniform are drawn here
+from each episode's numpy Generator in ``run_episode``'s order, the leaf tables start from
+the same ``Learner.create`` draws, and ``dtcc.kinds.team.native.kernel.team_episodes``
+plays all the episodes (``tests/kinds/team/test_native_backend.py`` asserts equality with
+the PettingZoo path). Only Battlefield with the thesis' environment arguments has a native
+engine; members built elsewhere (without their IR tree) fall back to the PettingZoo path.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from dtcc.ir.nodes import Tree
+from dtcc.ir.treecache import TreeCache
+from dtcc.kinds.team.episode import EpisodeResult, Member
+from dtcc.kinds.team.evaluate import TeamEvaluator
+from dtcc.kinds.team.iql import IQLParams, Learner
+from dtcc.kinds.team.native.engine import Engine
+from dtcc.kinds.team.native.kernel import team_episodes
+from dtcc.kinds.team.native.rules import Rules
+from dtcc.kinds.team.tree import FlatTree
+from dtcc.rl.native.lower import lower
+from dtcc.tasks.battlefield import BATTLEFIELD_ENV, MultiAgentTask, get_task
+from dtcc.tasks.battlefield_features import BIN
+
+__all__ = ["NativeMember", "NativeTeamEvaluator", "native_supported"]
+
+
+def native_supported(task: MultiAgentTask) -> bool:
+    """True for Battlefield with the thesis' arguments (the game the engine plays)."""
+    return (task.id == "battlefield" and task.features == "battlefield"
+            and dict(task.env) == dict(BATTLEFIELD_ENV))
+
+
+@dataclass(slots=True)
+class NativeMember(Member):
+    """A member that keeps its IR tree, which the kernel needs lowered."""
+
+    ir: Tree | None = None
+
+
+@dataclass(frozen=True)
+class _Draws:
+    """Every episode's seed and uniforms, drawn as ``run_episode`` draws them."""
+
+    seeds: NDArray[np.int64]
+    explore: NDArray[np.float64]
+    wander: NDArray[np.int64]
+    foes: NDArray[np.int64]
+
+
+class NativeTeamEvaluator(TeamEvaluator):
+    """:class:`TeamEvaluator` with the episodes played by the native kernel."""
+
+    def __init__(self, task_id: str, max_cycles: int, params: IQLParams) -> None:
+        self.task = get_task(task_id, max_cycles)
+        if not native_supported(self.task):
+            raise ValueError(f"no native engine for task {task_id!r} with these arguments")
+        self.params = params
+        self.tree = TreeCache(self.task.signature)
+        self.engine = Engine(Rules.from_env(self.task.env, max_cycles))
+        self._env: Any = None
+
+    @property
+    def env(self) -> Any:  # type: ignore[override]
+        """The PettingZoo environment, made only if a fallback needs it."""
+        if self._env is None:
+            self._env = self.task.make_env()
+        return self._env
+
+    def close(self) -> None:
+        """Release the fallback environment if one was made."""
+        if self._env is not None:
+            self._env.close()
+
+    def _member(self, text: str | None, rng: np.random.Generator) -> Member:
+        tree = None if text is None else self.tree(text)
+        if tree is None:
+            return NativeMember(None, None)
+        flat = FlatTree(tree)
+        learner = Learner.create(flat.n_leaves, self.task.n_actions, self.params, rng)
+        return NativeMember(flat, learner, tree)
+
+    def play(self, team: Sequence[Member], seeds: np.random.SeedSequence, episodes: int,
+             learn: bool) -> list[EpisodeResult]:
+        """``episodes`` episodes, episode ``e`` seeded by child ``e`` of ``seeds``."""
+        if any(m.tree is not None and not (isinstance(m, NativeMember) and m.ir is not None)
+               for m in team):
+            return super().play(team, seeds, episodes, learn)
+        return self._play(team, self._draws(seeds, episodes), learn)
+
+    def _draws(self, seeds: np.random.SeedSequence, episodes: int) -> _Draws:
+        task = self.task
+        size = (task.max_cycles + 1, len(task.team))
+        out = ([], [], [], [])  # type: tuple[list[Any], list[Any], list[Any], list[Any]]
+        for child in seeds.spawn(episodes):
+            rng = np.random.default_rng(child)
+            out[0].append(int(rng.integers(2**31)))
+            out[1].append(rng.random(size))
+            out[2].append(rng.integers(task.n_actions, size=size))
+            out[3].append(rng.integers(task.n_foe_actions,
+                                       size=(size[0], len(task.opponents))))
+        return _Draws(np.array(out[0], dtype=np.int64), np.array(out[1]),
+                      np.array(out[2], dtype=np.int64), np.array(out[3], dtype=np.int64))
+
+    def _play(self, team: Sequence[Member], draws: _Draws, learn: bool) -> list[EpisodeResult]:
+        trees = _pack([m.ir if isinstance(m, NativeMember) else None for m in team])
+        q, visits, eps = _tables(team, self.task.n_actions)
+        n = len(draws.seeds)
+        returns = np.zeros((n, len(team)))
+        kills, steps, work = (np.zeros(n, np.int64) for _ in range(3))
+        completed = np.zeros(n, np.bool_)
+        s, p = self.engine.s, self.params
+        team_episodes(
+            s["cell"], s["start_cell"], s["ag"], s["hp"], s["reward"], s["misc"], s["start"],
+            s["numbers"], s["moves"], s["attacks"], s["order"], s["acts"], s["mask"],
+            s["maps"], s["counts"], s["sums"], s["occ"], *trees, q, visits, eps,
+            np.array([p.discount, p.epsilon_decay, p.epsilon_min]), draws.seeds,
+            draws.explore, draws.wander, draws.foes, learn,
+            int(self.engine.rules.wrapper_first_step), self.task.max_cycles,
+            self.engine.layout.group_size(0), BIN, returns, kills, completed, steps, work)
+        if learn:
+            _write_back(team, q, visits, eps)
+        return [EpisodeResult(tuple(returns[e].tolist()), int(kills[e]), bool(completed[e]),
+                              int(steps[e]), int(work[e])) for e in range(n)]
+
+
+def _pack(trees: Sequence[Tree | None]) -> tuple[Any, ...]:
+    """Roots, spans and the concatenated arrays of every agent's lowered tree, + treed."""
+    roots, spans = np.zeros(len(trees), np.int64), np.zeros((len(trees), 6), np.int64)
+    nodes, values, code, consts = [np.zeros((0, 7), np.int64)], [np.zeros(0)], \
+        [np.zeros((0, 2), np.int64)], [np.zeros(0)]
+    depth = 1
+    at = [0, 0, 0]
+    for k, tree in enumerate(trees):
+        if tree is None:
+            spans[k] = [at[0], at[0], at[1], at[1], at[2], at[2]]
+            continue
+        flat = lower(tree)
+        roots[k], depth = flat.root, max(depth, flat.stack)
+        ends = [at[0] + len(flat.nodes), at[1] + len(flat.code), at[2] + len(flat.consts)]
+        spans[k] = [at[0], ends[0], at[1], ends[1], at[2], ends[2]]
+        at = ends
+        nodes.append(flat.nodes)
+        values.append(flat.values)
+        code.append(flat.code)
+        consts.append(flat.consts)
+    treed = np.array([t is not None for t in trees], np.bool_)
+    return (roots, spans, np.concatenate(nodes), np.concatenate(values),
+            np.concatenate(code), np.concatenate(consts), np.zeros(depth + 1), treed)
+
+
+def _tables(team: Sequence[Member], n_actions: int) -> tuple[Any, Any, Any]:
+    """The learners' Q-values, visits and ε as ``[agent, leaf, action]`` arrays."""
+    rows = max([1] + [len(m.learner.q) for m in team if m.learner is not None])
+    q = np.zeros((len(team), rows, n_actions))
+    visits = np.zeros((len(team), rows, n_actions), np.int64)
+    eps = np.zeros((len(team), rows))
+    for k, m in enumerate(team):
+        if m.learner is not None:
+            n = len(m.learner.q)
+            q[k, :n], visits[k, :n] = m.learner.q, m.learner.visits
+            eps[k, :n] = m.learner.eps
+    return q, visits, eps
+
+
+def _write_back(team: Sequence[Member], q: Any, visits: Any, eps: Any) -> None:
+    """Copy the learned tables into each member's ``Learner`` (plain lists, as it holds)."""
+    for k, m in enumerate(team):
+        if m.learner is not None:
+            n = len(m.learner.q)
+            m.learner.q = q[k, :n].tolist()
+            m.learner.visits = visits[k, :n].tolist()
+            m.learner.eps = eps[k, :n].tolist()

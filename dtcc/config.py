@@ -17,9 +17,10 @@ import math
 import tomllib
 import types
 import typing
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Final, Literal
 
 from dtcc.errors import ConfigError
 from dtcc.ge import GEParams
@@ -331,6 +332,21 @@ def section_lines(section: Any) -> list[str]:
 def dump_toml(config: RunConfig) -> str:
     """The resolved configuration as TOML (every field, defaults included)."""
     return dump_sections({name: getattr(config, name) for name in (*_SECTIONS, *_OPTIONAL)})
+
+
+RESUMABLE: Final = {"workers": 1, "generations": 0, "out": "", "scheduler": None}
+"""``[run]`` settings a run may change on resume: how many workers, how long, where, and
+which scheduler; they are left out of its identity."""
+
+
+def fingerprint(config: Any, dump: Callable[[Any], str], **sections: Any) -> str:
+    """A config's identity, as every kind's checkpoint records it.
+
+    ``dump`` of the config with ``RESUMABLE`` fixed in its ``[run]``, and any other section
+    replaced by ``sections`` (such as a backend that gives the same numbers either way).
+    """
+    run = dataclasses.replace(config.run, **RESUMABLE)
+    return dump(dataclasses.replace(config, run=run, **sections))
 
 
 build_section = _build

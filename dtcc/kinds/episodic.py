@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 import numpy as np
 
 from dtcc.config import RunConfig, dump_toml
+from dtcc.config import fingerprint as config_fingerprint
 from dtcc.errors import DtccError
 from dtcc.ge.direct import DirectMapper
 from dtcc.grammar import Grammar
@@ -241,14 +242,8 @@ def summary(row: dict[str, Any]) -> str:
 
 
 def fingerprint(config: RunConfig) -> str:
-    """The configuration minus what may change on resume.
-
-    Workers, generations, the output directory, and the backend (whose numbers are the
-    same either way) may all differ between a run and its resume.
-    """
-    run = replace(config.run, workers=1, generations=0, out="")
-    fitness = replace(config.fitness, backend="auto")
-    return dump_toml(replace(config, run=run, fitness=fitness))
+    """The identity a checkpoint records; the backend may differ too (same numbers)."""
+    return config_fingerprint(config, dump_toml, fitness=replace(config.fitness, backend="auto"))
 
 
 def _legacy(data: dict[str, Any]) -> tuple[str, Saved] | None:

@@ -3,9 +3,10 @@
 A run kind is a package ``dtcc.kinds.<name>`` whose ``kind`` module holds ``KIND``, an
 object of the :class:`RunKind` shape. Commands never name a kind: ``dtcc evolve`` asks
 :func:`kind_for_config`, and ``test``/``compile``/``simplify``/``inspect``/``verify``/
-``explain`` ask :func:`kind_for_artifact`. A new kind is a new package and its name in
-:data:`KINDS`. The ``kind`` modules import little at module level (the heavy parts of a kind
-load when its methods run), so finding a kind costs a CartPole run nothing of the others.
+``explain`` ask :func:`kind_for_artifact`. A new kind is a new package: the registry finds
+it by its ``kind`` module. The ``kind`` modules import little at module level (the heavy
+parts of a kind load when its methods run), so finding a kind costs a CartPole run nothing
+of the others.
 
 A gymnasium config has no ``[task] kind``; it is the discrete kind or, for a task with
 continuous actions, the chapter-4 co-evolution, decided here from the task's action space.
@@ -33,11 +34,18 @@ __all__ = ["KINDS", "Artifact", "ConfiguredRun", "RunKind", "RunRequest", "Simpl
            "read_artifact", "review_policy", "section",
            "single_policy"]
 
-KINDS = ("discrete", "continuous", "tabular", "team", "vision")
-"""Every registered kind, in the order the README's table lists them."""
+def _discover() -> tuple[str, ...]:
+    """The packages under ``dtcc/kinds/`` that register a kind (have a ``kind`` module)."""
+    root = Path(__file__).resolve().parent
+    return tuple(sorted(p.parent.name for p in root.glob("*/kind.py")))
 
-_CONFIG_KIND = {"tabular": "tabular", "team": "team", "vision": "vision"}
-"""``[task] kind`` values that name a kind directly (absent or "gymnasium": see above)."""
+
+KINDS = _discover()
+"""Every registered kind: a package ``dtcc.kinds.<name>`` with a ``kind`` module."""
+
+_GYMNASIUM = ("discrete", "continuous")
+"""The kinds a config without ``[task] kind`` (a gymnasium task) may be; any other kind is
+named by its ``[task] kind``."""
 
 
 @dataclass(frozen=True)
@@ -190,8 +198,12 @@ def kind_for_config(request: RunRequest) -> tuple[RunKind, ConfiguredRun]:
     from dtcc.config import task_kind
 
     named = task_kind(request.config) if request.config is not None else None
-    if named in _CONFIG_KIND:
-        kind = get_kind(_CONFIG_KIND[named])
+    if named is not None and named not in _GYMNASIUM and named != "gymnasium":
+        if named not in KINDS:
+            others = ", ".join(k for k in KINDS if k not in _GYMNASIUM)
+            raise ConfigError(f"{request.config}: task.kind", f"unknown run kind {named!r} "
+                              f"(known: {others}; none for a gymnasium task)")
+        kind = get_kind(named)
         request.refuse_gymnasium_flags(kind.name)
         return kind, kind.configure(request)
     kind = get_kind(_gymnasium_kind(request))
@@ -220,9 +232,9 @@ def evolve(config: Any, run_dir: RunDir, **options: Any) -> RunOutcome[Any]:
     return searcher(config, run_dir, **options)
 
 
-_DETECTION = ("team", "vision", "tabular", "continuous", "discrete")
-"""The order kinds are asked whether a file is theirs: the most specific first; the
-discrete kind takes whatever is left, and its loader says what is wrong with a bad file."""
+_FALLBACK = "discrete"
+"""The kind asked last whether a file is its own: it takes what no other kind claims (an
+unreadable file too), and its loader says what is wrong with it."""
 
 
 def read_artifact(path: Path) -> Artifact:
@@ -237,7 +249,7 @@ def read_artifact(path: Path) -> Artifact:
 def kind_for_artifact(path: Path) -> tuple[RunKind, Artifact]:
     """The kind that wrote ``path``, and the parsed file."""
     artifact = read_artifact(path)
-    for name in _DETECTION:
+    for name in sorted(KINDS, key=lambda n: n == _FALLBACK):
         kind = get_kind(name)
         if kind.claims(artifact):
             return kind, artifact

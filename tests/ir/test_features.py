@@ -6,6 +6,7 @@ import dataclasses
 import math
 import random
 from collections.abc import Iterator, Sequence
+from typing import Any
 
 import numpy as np
 import pytest
@@ -35,25 +36,29 @@ class Doubled:
     name: str = "doubled_for_test"
     uses_scales: bool = False
 
-    def check(self, inputs: Sequence[Bounded]) -> None:
+    def check(self, inputs: Sequence[Bounded], params: Any = None) -> None:
         """Any input."""
 
-    def vector(self, inputs: Sequence[Bounded], raw: Floats) -> Floats:
+    def vector(self, inputs: Sequence[Bounded], raw: Floats, params: Any = None) -> Floats:
         """Rows at once."""
         result: Floats = raw * 2.0 + 1.0
         return result
 
-    def scalar(self, inputs: Sequence[Bounded]) -> ObservationMap:
+    def scalar(self, inputs: Sequence[Bounded], params: Any = None) -> ObservationMap:
         """One observation."""
         return lambda obs: tuple(x * 2.0 + 1.0 for x in obs)
 
-    def code(self, inputs: Sequence[Bounded]) -> StageCode:
+    def code(self, inputs: Sequence[Bounded], params: Any = None) -> StageCode:
         """``x * 2.0 + 1.0`` per input."""
         return StageCode(tuple(BinOp("+", BinOp("*", Var(i), Const(2.0)), Const(1.0))
                                for i in range(len(inputs))),
                          suffix="doubled", comment="2x + 1", symbol="d({})",
                          rules_heading="Rules (each name is 2x + 1):",
                          sheet_note="The tree reads d(v) = 2v + 1.")
+
+    def sheet(self, tree: Any, task_id: str, params: Any = None) -> tuple[str, ...]:
+        """No section of its own on the rule sheet."""
+        return ()
 
 
 @pytest.fixture
@@ -77,8 +82,8 @@ INPUTS = (InputSpec("p", "position p", "m", -2.0, 2.0), InputSpec("q", "speed q"
 
 def test_todays_stages_are_registered_and_unknown_names_listed() -> None:
     assert {"identity", "minmax"} <= set(STAGES)
-    with pytest.raises(DtccError, match=r"unknown feature stage 'vision' \(known: .*minmax"):
-        stage_for("vision")
+    with pytest.raises(DtccError, match=r"unknown feature stage 'sonar' \(known: .*minmax"):
+        stage_for("sonar")
 
 
 def test_a_new_stage_needs_no_emitter_change(doubled: str) -> None:

@@ -110,7 +110,7 @@ def test_minmax_maps_bounds_to_unit_interval() -> None:
     assert [(i.low, i.high) for i in program_inputs(cart, Features("minmax"))] == list(
         cart.scales)
     with pytest.raises(ConfigError, match="unknown feature stage"):
-        feature_stage(cart, Features("vision"))
+        feature_stage(cart, Features("sonar"))
 
 
 def test_minmax_agrees_with_the_reference_program_semantics() -> None:

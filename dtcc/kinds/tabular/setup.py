@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from dtcc.artifacts import write_text
+from dtcc.config import fingerprint as config_fingerprint
 from dtcc.grammar import Grammar, load
 from dtcc.ir.limits import DepthError
 from dtcc.kinds.tabular.config import TabularConfig, dump_toml, from_dict, load_tabular_config
@@ -101,9 +102,8 @@ class PhenotypeScorer:
 
 
 def fingerprint(config: TabularConfig) -> str:
-    """The configuration minus what may change on resume (workers, generations, out)."""
-    run = dataclasses.replace(config.run, workers=1, generations=0, out="", scheduler=None)
-    return dump_toml(dataclasses.replace(config, run=run))
+    """The identity a checkpoint records (``dtcc.config.fingerprint``)."""
+    return config_fingerprint(config, dump_toml)
 
 
 def legacy(data: dict[str, Any]) -> tuple[str, Saved] | None:

@@ -8,8 +8,6 @@ operators of chapter 3, ``GEParams``), ``[iql]``, ``[team]``, ``[test]``, ``[run
 
 from __future__ import annotations
 
-import dataclasses
-import hashlib
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -23,6 +21,7 @@ from dtcc.config import (
     read_toml,
     task_kind,
 )
+from dtcc.config import fingerprint as config_fingerprint
 from dtcc.errors import ConfigError
 from dtcc.ge import GEParams
 from dtcc.kinds.team.iql import IQLParams
@@ -129,11 +128,5 @@ def dump_toml(config: TeamConfig) -> str:
 
 
 def fingerprint(config: TeamConfig) -> str:
-    """What a checkpoint must match to be resumed: the search-relevant sections.
-
-    Workers, generations, output directory and scheduler are left out: a run resumes (or
-    is extended) with any of them.
-    """
-    run = dataclasses.replace(config.run, workers=1, generations=0, out="", scheduler=None)
-    text = dump_toml(dataclasses.replace(config, run=run))
-    return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
+    """The identity a checkpoint records (``dtcc.config.fingerprint``)."""
+    return config_fingerprint(config, dump_toml)

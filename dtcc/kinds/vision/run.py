@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from dtcc.config import fingerprint as config_fingerprint
 from dtcc.errors import DtccError
 from dtcc.ir.jsonio import from_json, to_json
 from dtcc.ir.nodes import Tree
@@ -213,11 +214,8 @@ def build(config: VisionConfig, saved: Saved | None) -> VisionGenerations:
 
 
 def fingerprint(config: VisionConfig) -> str:
-    """The configuration minus what may change on resume (workers, length, output)."""
-    from dataclasses import replace
-
-    return dump_toml(replace(config, run=replace(config.run, workers=1, generations=1,
-                                                 out="")))
+    """The identity a checkpoint records (``dtcc.config.fingerprint``)."""
+    return config_fingerprint(config, dump_toml)
 
 
 def evolve_pipeline(config: VisionConfig, run_dir: RunDir, *, resume: bool = False,

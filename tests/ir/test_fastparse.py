@@ -2,43 +2,15 @@
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 from dtcc.errors import IRError
-from dtcc.grammar import load
 from dtcc.ir.fastparse import fast_parse
 from dtcc.ir.parse import _run, parse
-from dtcc.resources import grammar_path
 from dtcc.tasks import get_task
 
-GRAMMARS = [
-    ("cartpole_orthogonal.bnf", "CartPole-v1", 1024),
-    ("cartpole_oblique.bnf", "CartPole-v1", 200),
-    ("mountaincar_orthogonal.bnf", "MountainCar-v0", 100),
-    ("mountaincar_oblique.bnf", "MountainCar-v0", 100),
-    ("mountaincar_continuous.bnf", "MountainCarContinuous-v0", 100),
-    ("lunarlander_oblique.bnf", "LunarLander-v3", 100),
-    ("lunarlander_continuous.bnf", "LunarLanderContinuous-v3", 100),
-]
-
-
-@pytest.mark.parametrize(("name", "env", "length"), GRAMMARS)
-def test_same_ir_as_lark_on_random_phenotypes(name: str, env: str, length: int) -> None:
-    task = get_task(env)
-    grammar = load(grammar_path(name), bindings={"n_inputs": task.n_inputs,
-                                                 "n_actions": task.n_actions})
-    rng = np.random.default_rng(7)
-    checked = 0
-    for _ in range(60):
-        mapping = grammar.map(rng.integers(0, 2**30, length), max_wraps=2)
-        if mapping is None:
-            continue
-        fast = fast_parse(mapping.phenotype, task.signature)
-        assert fast is not None, mapping.phenotype  # every shipped grammar takes the fast path
-        assert fast == _run(mapping.phenotype, task.signature, "policy")
-        checked += 1
-    assert checked >= 20
+# The random phenotypes of every shipped grammar are compared in tests/test_twins.py (the
+# one harness of every fast twin); these are the corner cases.
 
 
 CORNERS = [

@@ -22,6 +22,8 @@ app = typer.Typer(
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
+    # Help texts name TOML tables such as [run] and [task]: as rich markup they would vanish.
+    rich_markup_mode=None,
 )
 
 # (module, sub-app name or None for top-level commands). A module that does not exist yet

@@ -16,6 +16,7 @@ import typer
 from rich.console import Console
 
 from dtcc.config import RunConfig
+from dtcc.errors import ConfigError
 from dtcc.kinds.registry import RunRequest, kind_for_config
 from dtcc.run import RunDir
 from dtcc.run.progress import ConsoleReporter
@@ -93,12 +94,24 @@ def _evolve(
 ) -> None:
     """Evolve a policy: a decision tree (GE + Q-learning leaves), a team or a pipeline.
 
-    The config's ``[task] kind`` picks the run kind (tabular, team, vision); without one it
-    is a gymnasium run, with co-evolved action sets when the task's actions are continuous.
+    The config's [task] kind picks the run kind (tabular, team, vision); without one it is
+    a gymnasium run, with co-evolved action sets when the task's actions are continuous.
+    With --resume and --out but no CONFIG, the run continues from DIR/config.toml.
     """
+    if config is None and resume and out is not None and grammar is None and env is None:
+        config = _recorded_config(Path(out))
     run_request(RunRequest(config, out, seed, workers, generations, resume, force, quiet,
                            scheduler, "dtcc " + shlex.join(sys.argv[1:]), grammar, env,
                            population))
+
+
+def _recorded_config(out: Path) -> Path:
+    """The configuration a run directory recorded (what ``--resume --out DIR`` continues)."""
+    recorded = out / "config.toml"
+    if not recorded.is_file():
+        raise ConfigError(str(out), "holds no config.toml to resume from; give the CONFIG "
+                          "the run was started with")
+    return recorded
 
 
 def register(app: typer.Typer) -> None:

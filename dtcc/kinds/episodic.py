@@ -10,9 +10,10 @@ configuration fingerprint, and the reader of the checkpoints older dtcc versions
 from __future__ import annotations
 
 import statistics
+import threading
 from collections.abc import Callable
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, Any, Protocol
+from typing import TYPE_CHECKING, Any, Final, Protocol
 
 import numpy as np
 
@@ -34,17 +35,19 @@ from dtcc.rl import (
     resolve_backend,
     warm_up,
 )
-from dtcc.rl.episodes import Seed
+from dtcc.rl.episodes import Seed, SeedKey, SplitSeed
 from dtcc.run import Generations, Reporter, RunDir, RunOutcome, Saved
 from dtcc.run.plan import Plan, run_plan
 from dtcc.run.rundir import rows_from_lists
+from dtcc.run.seeds import key
 
 if TYPE_CHECKING:
     from dtcc.rl.native.flat import FlatGenome
+    from dtcc.tasks import TaskSpec
 
 __all__ = ["LOG_COLUMNS", "Best", "EpisodicGenerations", "Evaluation", "FitnessWorker", "Job",
-           "Mapped", "Mapper", "TreeCache", "fingerprint", "log_row", "read_best",
-           "run_episodic"]
+           "Mapped", "Mapper", "TreeCache", "evaluation_seed", "fingerprint", "log_row",
+           "read_best", "run_episodic"]
 
 LOG_COLUMNS = ("generation", "best", "mean", "median", "valid_share", "evaluations",
                "env_steps", "seconds")
@@ -241,9 +244,31 @@ def summary(row: dict[str, Any]) -> str:
             f"valid {row['valid_share']:.0%}")
 
 
+def evaluation_seed(config: RunConfig, generation: int, index: int) -> Seed:
+    """The seed of evaluation ``index`` of ``generation`` (an individual, or a pair).
+
+    By default everything descends from ``(1, generation, index)``; ``[fitness]
+    episode_seeds = "fixed"`` takes the training episodes, and ``exploration_seeds =
+    "fixed"`` the Q-learning stream, from the run's one ``(5,)`` root instead, so every
+    evaluation shares them and a tree's fitness is a function of the tree alone.
+    """
+    seed, fitness = config.run.seed, config.fitness
+    own = SeedKey(seed, key("evaluation", generation, index))
+    shared = SeedKey(seed, key("shared_evaluation"))
+    episodes = shared if fitness.episode_seeds == "fixed" else own
+    learning = shared if fitness.exploration_seeds == "fixed" else own
+    return episodes if episodes is learning else SplitSeed(episodes, learning)
+
+
+_ADDED: Final = ('episode_seeds = "fresh"', 'exploration_seeds = "fresh"')
+"""``[fitness]`` lines of settings added after runs existed, at their defaults: left out of
+the identity so that those runs (which ran with these defaults) still resume."""
+
+
 def fingerprint(config: RunConfig) -> str:
     """The identity a checkpoint records; the backend may differ too (same numbers)."""
-    return config_fingerprint(config, dump_toml, fitness=replace(config.fitness, backend="auto"))
+    text = config_fingerprint(config, dump_toml, fitness=replace(config.fitness, backend="auto"))
+    return "\n".join(line for line in text.split("\n") if line not in _ADDED)
 
 
 def _legacy(data: dict[str, Any]) -> tuple[str, Saved] | None:
@@ -282,9 +307,29 @@ def run_episodic(config: RunConfig, run_dir: RunDir, kind: str,
     plan = Plan(kind, dump_toml(config), fingerprint(config), config.run.generations,
                 config.run.workers, lambda saved: build(mapper, saved), FitnessWorker,
                 (config,), legacy=_legacy,
-                # Compiled once here, so forked workers inherit the kernels.
-                prepare=lambda: warm_up(config.fitness.backend, task, features))
+                prepare=lambda reporter: _warm_up(config, task, features, reporter))
     return run_plan(plan, run_dir, resume=resume, force=force, reporter=reporter, clock=clock)
+
+
+COMPILING = ("compiling the native kernels once (about a minute); later runs load them "
+             "from numba's cache")
+"""What a run says when the kernels take long to load: the first native run compiles them."""
+
+
+def _warm_up(config: RunConfig, task: TaskSpec, features: Features, reporter: Reporter,
+             after: float = 2.0) -> float:
+    """Compile (or load) the native kernels here, so forked workers inherit them.
+
+    A first run compiles for about a minute and would print nothing meanwhile; if loading
+    takes more than ``after`` seconds the reporter says why.
+    """
+    timer = threading.Timer(after, reporter.note, (COMPILING,))
+    timer.daemon = True
+    timer.start()
+    try:
+        return warm_up(config.fitness.backend, task, features)
+    finally:
+        timer.cancel()
 
 
 def read_best(state: dict[str, Any], where: str) -> Best | None:

@@ -78,6 +78,9 @@ class Reporter:
     def stop(self) -> None:
         """Called when the loop ends, normally or not."""
 
+    def note(self, text: str) -> None:
+        """A one-off line about the run (e.g. a long one-time preparation)."""
+
 
 class StopFlag:
     """First Ctrl-C: finish this generation and its checkpoint; second: stop now."""

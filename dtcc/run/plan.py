@@ -54,8 +54,9 @@ class Plan(Generic[G]):
     evaluator_args: tuple[Any, ...]
     legacy: Legacy | None = None
     """Reader of an older checkpoint format, if the kind has one."""
-    prepare: Callable[[], object] | None = None
-    """Called once the directory is locked, before workers fork (e.g. compile kernels)."""
+    prepare: Callable[[Reporter], object] | None = None
+    """Called once the directory is locked, before workers fork (e.g. compile kernels);
+    it may tell the reporter what takes long."""
 
 
 def run_plan(plan: Plan[G], run_dir: RunDir, *, resume: bool, force: bool,
@@ -66,7 +67,7 @@ def run_plan(plan: Plan[G], run_dir: RunDir, *, resume: bool, force: bool,
                          force=force, legacy=plan.legacy)
     try:
         if plan.prepare is not None:
-            plan.prepare()
+            plan.prepare(reporter or Reporter())
         steps = plan.build(saved)
         rows = list(saved.rows) if saved else []
         finished = drive(steps, run_dir, rows, plan.generations + 1,

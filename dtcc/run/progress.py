@@ -36,6 +36,11 @@ class ConsoleReporter(Reporter):
         self._started = self._tick = self._said = time.monotonic()
         self._count = 0
 
+    def note(self, text: str) -> None:
+        """Print a one-off line (not in ``--quiet``)."""
+        if not self.console.quiet:
+            self.console.print(text, highlight=False, soft_wrap=True)
+
     def start(self, total: int, done: int, per_generation: int) -> None:
         """Open the bar in units of evaluations, so the ETA moves within a generation."""
         self._total, self._done, self._per_gen = total, done, max(per_generation, 1)

@@ -176,12 +176,13 @@ def test_unresolved_learned_leaf_in_policy_without_table() -> None:
         render(Policy(program=program), "markdown")
 
 
-def test_python_refuses_trees_deeper_than_its_indentation_limit() -> None:
+def test_python_lays_trees_deeper_than_its_indentation_limit_over_helpers() -> None:
     tree: Leaf | Split = Leaf(0, Action(0))
     for _ in range(100):
         tree = Split(Compare("<", Var(0), Const(0.0)), tree, Leaf(0, Action(1)))
     program = Program(inputs=(InputSpec("a"),), tree=number_leaves(tree),
                       outputs=Outputs("discrete", ("n", "y")))
-    with pytest.raises(DtccError, match="indentation limit"):
-        render(Policy(program=program), "python")
+    text = render(Policy(program=program), "python")["policy.py"]
+    assert "def _subtree_0(a: float) -> int:" in text and text.count("if a < 0.0:") == 100
+    compile(text, "policy.py", "exec")  # within CPython's 100 indentation levels
     assert render(Policy(program=program), "c")["policy.c"].count("if (a < 0.0) {") == 100

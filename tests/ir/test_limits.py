@@ -138,12 +138,11 @@ def test_deepest_allowed_expression_runs_in_python_and_c() -> None:
     assert run_c(policy, rows) == want
 
 
-def test_deepest_allowed_tree_compiles_in_c_and_refuses_python_in_one_line() -> None:
+def test_deepest_allowed_tree_compiles_in_c_and_python() -> None:
     tree = chain(MAX_SPLIT_DEPTH, right_nested(MAX_EXPR_DEPTH))
     assert from_json(to_json(tree)) == tree and hash(tree) == hash(parse(to_text(tree)))
     policy = Policy(program=Program(INPUTS, tree, Outputs("discrete", ("l", "r"))))
     rows = _rows(200)
     assert run_c(policy, rows) == expected(policy, rows)
-    with pytest.raises(DtccError, match="indentation limit"):
-        render(policy, "python")
+    assert run_python(policy, rows) == expected(policy, rows)  # over helper functions
     assert "leaf" in render(policy, "markdown")["policy.md"]

@@ -70,3 +70,54 @@ def test_grammar_list_names_the_lunarlander_versions_gymnasium_runs(
     assert main(["grammar", "list"]) == 0
     lines = [line for line in capsys.readouterr().out.splitlines() if "lunarlander" in line]
     assert len(lines) == 2 and all("-v3" in line for line in lines)
+
+
+def _iris_policy(tmp_path: Path) -> Path:
+    config = Path(__file__).resolve().parents[1] / "examples" / "tabular_iris.toml"
+    out = tmp_path / "iris"
+    assert main(["evolve", str(config), "--generations", "2", "--out", str(out),
+                 "--quiet"]) == 0
+    return out / "best.policy.json"
+
+
+def test_inspect_words_a_tabular_tree_in_raw_units_and_class_names(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from dtcc.policy import load
+
+    path = _iris_policy(tmp_path)
+    capsys.readouterr()
+    assert main(["inspect", str(path)]) == 0
+    shown = capsys.readouterr().out
+    program = load(path).program
+    assert program.features.kind == "minmax"
+    assert "action(" not in shown and "x[" not in shown
+    assert any(name in shown for name in program.outputs.names)
+    assert "(cm)" in shown  # the inputs' labels, with their units
+
+
+def test_tabular_progress_shows_the_chosen_trees_scores(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    config = Path(__file__).resolve().parents[1] / "examples" / "tabular_iris.toml"
+    assert main(["evolve", str(config), "--generations", "1", "--out",
+                 str(tmp_path / "run")]) == 0
+    lines = [line for line in capsys.readouterr().err.splitlines()
+             if line.startswith("gen ")]
+    assert lines and all("best by accuracy:" in line for line in lines)
+    assert not any(" M 0 " in f"{line} " for line in lines)  # a lone leaf is not the choice
+
+
+def test_slow_evaluations_are_shown_as_seconds_each() -> None:
+    from dtcc.run.progress import speed
+
+    assert speed(12.3) == "12.3 eval/s"
+    assert speed(0.05) == "20 s/eval"
+
+
+def test_regions_refuse_one_input_named_twice(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    policy = Path(__file__).resolve().parent / "data" / "quick_cartpole.policy.json"
+    assert main(["test", str(policy), "--regions", "--inputs", "theta,theta",
+                 "--plot", str(tmp_path / "r.png")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "--inputs" in err and "twice" in err and "\n" not in err
+    assert not (tmp_path / "r.png").exists()

@@ -21,8 +21,9 @@ from rich.text import Text
 from rich.tree import Tree as RichTree
 
 from dtcc.errors import DtccError
-from dtcc.ir.nodes import Leaf, Split, Tree
+from dtcc.ir.nodes import Action, Compare, Leaf, Output, Split, Tree
 from dtcc.ir.parse import parse
+from dtcc.ir.program import Program
 from dtcc.ir.text import compare_to_text, output_text
 from dtcc.metrics import summary
 
@@ -42,13 +43,13 @@ def inspect(
         "--agent", help="Team files: the agent whose tree to show.")] = None,
 ) -> None:
     """Show a policy tree and its complexity M."""
-    tree, names = _load(policy, expr, agent)
+    tree, names, program = _load(policy, expr, agent)
     figures = summary(tree)
     if as_json:
         typer.echo(json.dumps(figures))
         return
     console = Console()
-    console.print(_render(tree, names))
+    console.print(_render(tree, names, _Words(program) if program is not None else None))
     table = Table(title="metrics")
     table.add_column("metric")
     table.add_column("value", justify="right")
@@ -58,24 +59,51 @@ def inspect(
     console.print(table)
 
 
-def _load(policy: Path | None, expr: str | None,
-          agent: str | None = None) -> tuple[Tree, Sequence[str] | None]:
+def _load(policy: Path | None, expr: str | None, agent: str | None = None
+          ) -> tuple[Tree, Sequence[str] | None, Program | None]:
     """The tree to show and the task's input names (``None`` for DSL text: ``x[i]``)."""
     if (policy is None) == (expr is None):
         raise DtccError("inspect", "give either a POLICY file or --expr TEXT")
     if expr is not None or policy is None:
-        return parse(expr or ""), None
+        return parse(expr or ""), None, None
     from dtcc.kinds.registry import review_policy
 
     loaded = review_policy(policy, agent)
-    return loaded.program.tree, tuple(spec.name for spec in loaded.program.inputs)
+    program = loaded.program
+    return program.tree, tuple(spec.name for spec in program.inputs), program
 
 
 def _name(index: int, names: Sequence[str] | None) -> str:
     return names[index] if names is not None and index < len(names) else f"x[{index}]"
 
 
-def _render(tree: Tree, names: Sequence[str] | None) -> RichTree:
+class _Words:
+    """A policy's tests and leaves as its rule sheet words them: raw units, output names.
+
+    A tree behind a feature stage (a table's min-max scaling) tests scaled values; a person
+    reads ``worst area > 2000``, not ``x[23] > 0.41``, and ``malignant``, not ``action(1)``.
+    """
+
+    def __init__(self, program: Program) -> None:
+        self.program = program
+        self.names = program.outputs.names
+        self.staged = program.features.kind != "identity"
+
+    def test(self, test: Compare, names: Sequence[str] | None) -> str:
+        if not self.staged:
+            return compare_to_text(test, names)
+        from dtcc.emit.prose import describe
+
+        return describe(test, self.program, lambda text: text).yes
+
+    def output(self, output: Output) -> str:
+        if isinstance(output, Action) and 0 <= output.k < len(self.names):
+            return self.names[output.k]
+        return output_text(output)
+
+
+def _render(tree: Tree, names: Sequence[str] | None, words: _Words | None = None
+            ) -> RichTree:
     """The tree as nested rich nodes: ``if <test>`` with ``then``/``else`` children."""
     root = RichTree(Text("policy", style="bold"))
     stack: list[tuple[Tree, RichTree, str]] = [(tree, root, "")]
@@ -83,9 +111,11 @@ def _render(tree: Tree, names: Sequence[str] | None) -> RichTree:
         node, parent, prefix = stack.pop()
         match node:
             case Leaf(id=leaf_id, output=output):
-                parent.add(Text(f"{prefix}{output_text(output)}  (leaf {leaf_id})"))
+                said = words.output(output) if words else output_text(output)
+                parent.add(Text(f"{prefix}{said}  (leaf {leaf_id})"))
             case Split(test=test, then=then, other=other):
-                branch = parent.add(Text(f"{prefix}if {compare_to_text(test, names)}"))
+                said = words.test(test, names) if words else compare_to_text(test, names)
+                branch = parent.add(Text(f"{prefix}if {said}"))
                 stack.append((other, branch, "else: "))
                 stack.append((then, branch, "then: "))
             case _:

@@ -19,7 +19,8 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from dtcc.errors import ConfigError
+from dtcc.artifacts import check_output
+from dtcc.errors import ConfigError, DtccError
 from dtcc.kinds.registry import (
     Artifact,
     RunKind,
@@ -91,15 +92,16 @@ def test_policy_file(artifact: Artifact, request: TestRequest) -> dict[str, Any]
         sigmas = parse_sigmas(request.noise)
     except ValueError as exc:
         raise ConfigError("--noise", str(exc)) from None
+    if request.horizon is not None:
+        check_int("--horizon", request.horizon, 1)
     path, policy = artifact.path, load(artifact.path)
     task = policy_task(policy)
     if request.regions:
-        return _regions(path, policy, task, request)
+        return _regions(path, policy, task, request, _target(request, path, "regions.png"))
     if request.horizon is not None:
-        check_int("--horizon", request.horizon, 1)
-        return _horizon(path, policy, task, request)
+        return _horizon(path, policy, task, request, _target(request, path, "horizon.png"))
     if len(sigmas) > 1:
-        return _curve(path, policy, task, sigmas, request)
+        return _curve(path, policy, task, sigmas, request, _target(request, path, "noise.png"))
     sigma = check_number("--noise", sigmas[0], 0.0)
     result = test_policy(policy, task, request.episodes, request.seed, sigma)
     threshold = task.solve_threshold if math.isfinite(task.solve_threshold) else None
@@ -112,13 +114,12 @@ def test_policy_file(artifact: Artifact, request: TestRequest) -> dict[str, Any]
 
 
 def _curve(path: Path, policy: Policy, task: TaskSpec, sigmas: list[float],
-           request: TestRequest) -> dict[str, Any]:
+           request: TestRequest, target: Path) -> dict[str, Any]:
     from dtcc.review.robustness import noise_curve, noise_plot
 
     points = noise_curve(policy, task, sigmas, request.episodes, request.seed)
     threshold = task.solve_threshold if math.isfinite(task.solve_threshold) else None
-    figure = noise_plot(_target(request.plot, "noise.png"), points, f"{task.id}: {path.name}",
-                        threshold)
+    figure = noise_plot(target, points, f"{task.id}: {path.name}", threshold)
     if request.record:
         _record(path, policy, {"robustness": [p.to_json() for p in points]}, "noise", figure)
     summary = {"noise": [p.to_json() for p in points], "seed": request.seed,
@@ -137,14 +138,14 @@ def _curve(path: Path, policy: Policy, task: TaskSpec, sigmas: list[float],
     return summary
 
 
-def _horizon(path: Path, policy: Policy, task: TaskSpec, request: TestRequest
-             ) -> dict[str, Any]:
+def _horizon(path: Path, policy: Policy, task: TaskSpec, request: TestRequest,
+             target: Path) -> dict[str, Any]:
     from dtcc.review.robustness import horizon, horizon_plot
 
     steps = request.horizon or 0
     result = horizon(policy, task, steps, request.episodes, request.seed)
     title = f"{task.id} for {steps} steps: {path.name}"
-    figure = horizon_plot(_target(request.plot, "horizon.png"), result, title)
+    figure = horizon_plot(target, result, title)
     summary = result.to_json()
     if request.record:
         _record(path, policy, {"horizon": summary}, "horizon", figure)
@@ -153,28 +154,40 @@ def _horizon(path: Path, policy: Policy, task: TaskSpec, request: TestRequest
     return summary
 
 
-def _regions(path: Path, policy: Policy, task: TaskSpec, request: TestRequest
-             ) -> dict[str, Any]:
+def _regions(path: Path, policy: Policy, task: TaskSpec, request: TestRequest,
+             target: Path) -> dict[str, Any]:
     from dtcc.review.regions import chosen_inputs, regions_plot, used_inputs
     from dtcc.review.rounding import visited_states
 
     names = [n.strip() for n in request.inputs.split(",")] if request.inputs else None
+    if names is not None and len(set(names)) != len(names):
+        raise ConfigError("--inputs", f"names an input twice ({request.inputs!r}); give two "
+                          "different inputs")
     chosen = chosen_inputs(policy, names)
     states = visited_states(policy, task, request.episodes, request.seed, raw=True)
     others = [policy.program.inputs[i].name for i in used_inputs(policy) if i not in chosen]
     title = f"{task.id}: {path.name}" + (" (other inputs at their medians over the visited "
                                          f"states: {', '.join(others)})" if others else "")
-    figure = regions_plot(_target(request.plot, "regions.png"), policy, chosen, states, title)
+    figure = regions_plot(target, policy, chosen, states, title)
     if request.record:
         _record(path, policy, {}, "regions", figure)
     typer.echo(f"wrote {figure} ({len(states)} visited states)")
     return {"plot": str(figure), "states": len(states), "seed": request.seed}
 
 
-def _target(plot: Path | None, default: str) -> Path:
-    """Where a PNG goes; its folder is made if missing (as ``compile --out-dir`` does)."""
-    target = plot or Path(default)
-    target.parent.mkdir(parents=True, exist_ok=True)
+def _target(request: TestRequest, policy: Path, default: str) -> Path:
+    """Where a PNG goes, checked before the episodes run; its folder is made if missing.
+
+    An existing file there is the user's unless ``--force`` says otherwise; the policy file
+    itself is never a figure's target.
+    """
+    target = check_output(request.plot or Path(default), force=request.force,
+                          inputs=(policy,))
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise DtccError(str(target.parent), f"cannot make this folder ({exc.strerror})"
+                        ) from None
     return target
 
 
@@ -184,6 +197,7 @@ def _record(path: Path, policy: Policy, metrics: dict[str, Any], kind: str,
     figures = dict(policy.metrics.get("figures") or {})
     figures[kind] = str(figure)
     replace(policy, metrics={**policy.metrics, **metrics, "figures": figures}).save(path)
+    typer.echo(f"recorded the {kind} figures in {path} (its rule sheet shows them)", err=True)
 
 
 def render_policy(artifact: Artifact, target: str, name: str) -> dict[str, str]:

@@ -27,7 +27,7 @@ class ConsoleReporter(Reporter):
         self.every = every
         self.progress = Progress(
             TextColumn("[bold]gen {task.fields[gen]}"), BarColumn(),
-            TextColumn("{task.fields[summary]}  {task.fields[rate]} eval/s"),
+            TextColumn("{task.fields[summary]}  {task.fields[rate]}"),
             TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(),
             console=console, transient=False)
         self._task: Any = None
@@ -73,9 +73,9 @@ class ConsoleReporter(Reporter):
         self._done = int(row["generation"]) + 1
         gen = f"{row['generation']}/{self._total - 1}"
         if self.live:
-            self.progress.update(self._task, gen=gen, summary=summary, rate=f"{rate:.1f}")
+            self.progress.update(self._task, gen=gen, summary=summary, rate=speed(rate))
         elif not self.console.quiet:
-            self.console.print(f"gen {gen}  {summary}  {rate:.1f} eval/s  elapsed "
+            self.console.print(f"gen {gen}  {summary}  {speed(rate)}  elapsed "
                                f"{self._elapsed()}  ETA {self._eta()}", highlight=False,
                                soft_wrap=True)
 
@@ -98,3 +98,13 @@ class ConsoleReporter(Reporter):
 def _clock(seconds: float) -> str:
     whole = int(seconds)
     return f"{whole // 3600}:{whole // 60 % 60:02d}:{whole % 60:02d}"
+
+
+def speed(rate: float) -> str:
+    """Evaluations per second, or seconds per evaluation when one takes over a second.
+
+    A team or pipeline evaluation plays whole episodes: "0.0 eval/s" would say nothing.
+    """
+    if rate >= 1.0 or rate <= 0.0:
+        return f"{rate:.1f} eval/s"
+    return f"{1.0 / rate:.3g} s/eval"

@@ -127,8 +127,20 @@ class TabularGenerations:
         return {"search": self.search.state()}
 
     def summary(self, row: dict[str, Any]) -> str:
-        """Each objective's best."""
-        return "  ".join(f"{o.name} {row[f'best_{o.name}']:.4g}" for o in self.config.objectives)
+        """The tree the run would choose now (best by ``fitness.select``): all its scores.
+
+        Each objective's best over the population would show ``M 0`` every generation (a
+        lone leaf is always simplest), which says nothing about the chosen tree.
+        """
+        objectives, pop = self.config.objectives, self.search.population
+        if pop is None:
+            return ""
+        names = [o.name for o in objectives]
+        j = names.index(self.config.fitness.select) if self.config.fitness.select else 0
+        i = int(np.argmax(pop.scores[:, j]))
+        scores = "  ".join(f"{o.name} {o.raw(float(pop.scores[i, k])):.4g}"
+                           for k, o in enumerate(objectives))
+        return f"best by {names[j]}: {scores}  front {row['front_size']}"
 
 
 def _log_row(config: TabularConfig, pop: ScoredPopulation, evaluations: int) -> dict[str, Any]:

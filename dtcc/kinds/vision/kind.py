@@ -53,11 +53,12 @@ class VisionRun(Configured["VisionConfig"]):
             table.add_row(key, f"{value:.4g}" if isinstance(value, float) else str(value))
         rows = outcome.rows
         saved = sum(r["evaluations"] for r in rows) / max(1, sum(r["pairs"] for r in rows))
-        table.caption = (f"{1 - saved:.0%} of pair evaluations saved by clustering; wrote "
-                         f"{outcome.run_dir.path}/: config.toml log.csv checkpoint.json "
-                         "fitness.png evaluations.png best.policy.json "
-                         "simplified.policy.json")
         console.print(table)
+        # Below the table, not its caption: a caption wraps to the table's narrow width.
+        console.print(f"{1 - saved:.0%} of pair evaluations saved by clustering; wrote "
+                      f"{outcome.run_dir.path}/: config.toml log.csv checkpoint.json "
+                      "fitness.png evaluations.png best.policy.json simplified.policy.json",
+                      soft_wrap=True, highlight=False)
 
 
 def _configure(request: RunRequest) -> VisionRun:
@@ -74,7 +75,7 @@ def _test(artifact: Artifact, request: TestRequest) -> dict[str, Any]:
     from dtcc.policy import load
 
     request.refuse("vision pipelines", "noise", "horizon", "plot", "regions", "inputs",
-                   "record", "data", "max_cycles")
+                   "record", "data", "max_cycles", "force")
     check_int("--episodes", request.episodes, 1)
     check_int("--seed", request.seed, 0)
     if request.max_steps is not None:

@@ -81,6 +81,14 @@ class FitnessConfig:
     backend: Literal["auto", "native", "gymnasium"] = "auto"
     """Where episodes run: numba kernels ("native"), gymnasium's environments, or "auto"
     (native where the task has a kernel). Both give the same numbers; only speed differs."""
+    episode_seeds: Literal["fresh", "fixed"] = "fresh"
+    """Training episodes' reset seeds: drawn anew for every evaluation ("fresh"), or the
+    same n_e for every evaluation of the run, episode i's from the run seed and i only
+    ("fixed": the thesis code's ``e.seed(i)``, every tree scored on the same starts)."""
+    exploration_seeds: Literal["fresh", "fixed"] = "fresh"
+    """The Q-learning stream (initial Q-values, ε-greedy draws): per evaluation ("fresh"),
+    or the same for every evaluation ("fixed": the thesis code re-seeds ``random`` and
+    ``np.random`` with the run seed at each fitness call)."""
 
     def __post_init__(self) -> None:
         check_int("fitness.episodes", self.episodes, low=1)
@@ -88,6 +96,8 @@ class FitnessConfig:
         check_choice("fitness.early_stopping_score", self.early_stopping_score,
                      ("all", "window"))
         check_choice("fitness.backend", self.backend, ("auto", "native", "gymnasium"))
+        check_choice("fitness.episode_seeds", self.episode_seeds, ("fresh", "fixed"))
+        check_choice("fitness.exploration_seeds", self.exploration_seeds, ("fresh", "fixed"))
 
 
 @dataclass(frozen=True)

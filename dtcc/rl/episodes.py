@@ -21,8 +21,9 @@ import numpy as np
 
 from dtcc.rl.qlearning import LeafTables, QParams, UniformStream
 
-__all__ = ["BRANCHES", "EnvStep", "Seed", "SeedKey", "episode_seeds", "generator",
-           "greedy_episode", "learning_episode", "root_fields", "seed_sequence"]
+__all__ = ["BRANCHES", "EnvStep", "Seed", "SeedKey", "SplitSeed", "branch_root",
+           "episode_seeds", "generator", "greedy_episode", "learning_episode", "root_fields",
+           "seed_sequence"]
 
 EnvStep = Callable[[int], tuple[Any, Any, Any, Any, Any]]
 TreeFn = Callable[[tuple[float, ...]], int]
@@ -47,19 +48,52 @@ class SeedKey:
         return np.random.SeedSequence(self.entropy, spawn_key=self.spawn_key)
 
 
-Seed = int | np.random.SeedSequence | SeedKey
-"""A root seed: an int, a sequence spawned by the search, or a ``SeedKey``."""
+@dataclass(frozen=True, slots=True)
+class SplitSeed:
+    """An evaluation whose episodes and Q-learning streams descend from different roots.
+
+    ``[fitness] episode_seeds`` and ``exploration_seeds`` (thesis code: every evaluation
+    resets its episode *i* with the same seed, and re-seeds the Q-learning's random draws
+    with the run seed) fix one of the two and leave the other per evaluation: the train and
+    test branches come from ``episodes``, the Q-learning and noise branches from
+    ``learning``.
+    """
+
+    episodes: SeedKey
+    """Root of the training (and test) episodes' reset seeds."""
+    learning: SeedKey
+    """Root of the Q-learning Generator (initial values, ε decisions) and input noise."""
+
+
+Seed = int | np.random.SeedSequence | SeedKey | SplitSeed
+"""A root seed: an int, a sequence spawned by the search, a ``SeedKey``, or a ``SplitSeed``."""
+
+_LEARNING_BRANCHES: Final = frozenset((BRANCHES["q"], BRANCHES["noise"]))
+
+
+def branch_root(seed: Seed, branch: int) -> int | np.random.SeedSequence | SeedKey:
+    """The root a branch (a ``BRANCHES`` number) descends from: ``seed`` unless it is split."""
+    if isinstance(seed, SplitSeed):
+        return seed.learning if branch in _LEARNING_BRANCHES else seed.episodes
+    return seed
 
 
 def seed_sequence(seed: Seed) -> np.random.SeedSequence:
-    """The root sequence of a seed."""
+    """The root sequence of a seed (of a split one: its episodes' root)."""
+    if isinstance(seed, SplitSeed):
+        seed = seed.episodes
     if isinstance(seed, SeedKey):
         return seed.sequence()
     return seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
 
 
 def root_fields(seed: Seed) -> tuple[Any, tuple[int, ...]]:
-    """A seed's entropy and spawn key, read without building a ``SeedSequence``."""
+    """A seed's entropy and spawn key, read without building a ``SeedSequence``.
+
+    A ``SplitSeed`` has two: ask for a branch's with ``branch_root`` first.
+    """
+    if isinstance(seed, SplitSeed):
+        raise TypeError("a SplitSeed has one root per branch; use branch_root")
     if isinstance(seed, (SeedKey, np.random.SeedSequence)):
         return seed.entropy, tuple(seed.spawn_key)
     return int(seed), ()
@@ -67,8 +101,9 @@ def root_fields(seed: Seed) -> tuple[Any, tuple[int, ...]]:
 
 def _branch(seed: Seed, name: str) -> np.random.SeedSequence:
     # Built from entropy + spawn key rather than .spawn(), which would mutate the parent.
-    entropy, spawn_key = root_fields(seed)
-    return np.random.SeedSequence(entropy, spawn_key=(*spawn_key, BRANCHES[name]))
+    number = BRANCHES[name]
+    entropy, spawn_key = root_fields(branch_root(seed, number))
+    return np.random.SeedSequence(entropy, spawn_key=(*spawn_key, number))
 
 
 def episode_seeds(seed: Seed, n: int,

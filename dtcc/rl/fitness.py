@@ -28,6 +28,7 @@ from dtcc.ir.walk import leaves
 from dtcc.rl.closure import compile_tree
 from dtcc.rl.episodes import (
     Seed,
+    SplitSeed,
     TreeFn,
     episode_seeds,
     generator,
@@ -191,7 +192,8 @@ class Evaluator(EvaluatorBase):
         n_actions, step = self._decoding(table)
         fn = self._tree_fn(tree)
         forced = fixed_actions(tree, n_actions, -1, self._slots)
-        seed = seed_sequence(seed)  # built once: both streams branch from it
+        if not isinstance(seed, SplitSeed):
+            seed = seed_sequence(seed)  # built once: both streams branch from it
         rng = generator(seed, "q")
         tables = LeafTables.create(len(forced), n_actions, params, rng)
         uniforms = UniformStream(rng)

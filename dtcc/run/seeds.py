@@ -39,6 +39,10 @@ PURPOSES: Final[dict[str, Purpose]] = {
                                         "of generation g (an individual, a pair, a team)"),
     "test": Purpose(2, _EPISODIC, "(2,) the final test episodes (also dtcc test, simplify's "
                                   "visits and the review tools' episodes)"),
+    "shared_evaluation": Purpose(5, ("discrete", "continuous"),
+                                 "(5,) the training episodes (episode_seeds = fixed) and "
+                                 "Q-learning stream (exploration_seeds = fixed) every "
+                                 "evaluation of the run shares"),
     "umda": Purpose(3, ("continuous",), "(3, g) UMDA_c's sampling of action sets"),
     "coevo_pairing": Purpose(4, ("continuous",), "(4, g) Algorithm 4's random pairing"),
     "folds": Purpose(3, ("tabular",), "(3,) the table's folds"),

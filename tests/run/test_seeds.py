@@ -23,7 +23,8 @@ def test_the_numbers_every_saved_run_depends_on() -> None:
     assert {name: p.number for name, p in PURPOSES.items()} == {
         "search": 0, "evaluation": 1, "test": 2, "umda": 3, "coevo_pairing": 4, "folds": 3,
         "adoption": 4, "cma": 0, "gp": 1, "vision_pairing": 2, "vision_episodes": 3,
-        "behaviour_episode": 4, "behaviour_samples": 5, "vision_test": 6}
+        "behaviour_episode": 4, "behaviour_samples": 5, "vision_test": 6,
+        "shared_evaluation": 5}
 
 
 def test_a_stream_is_the_seed_sequence_of_its_key() -> None:

@@ -32,6 +32,7 @@ from dtcc.kinds.episodic import (
     Mapped,
     Mapper,
     better,
+    evaluation_seed,
     log_row,
     read_best,
     run_episodic,
@@ -41,7 +42,7 @@ from dtcc.kinds.workspace import task_for
 from dtcc.rl import INVALID_FITNESS, ActionTable
 from dtcc.rl.coevo_params import CoevoParams
 from dtcc.run import Reporter, RunDir, RunOutcome, Saved, map_jobs
-from dtcc.run.seeds import generator, sequence
+from dtcc.run.seeds import generator
 
 __all__ = ["KIND", "coevolve", "with_coevo"]
 
@@ -100,7 +101,7 @@ class CoevoGenerations:
         mapped = [self.mapper(g) for g in genotypes]
         pairs = make_pairs(len(genotypes), len(sets), self.params.n_pairs,
                            generator(seed, "coevo_pairing", index))
-        jobs = [Job.of(mapped[t], sequence(seed, "evaluation", index, p),
+        jobs = [Job.of(mapped[t], evaluation_seed(self.config, index, p),
                     sets[s]) for p, (t, s) in enumerate(pairs)]
         results: list[Evaluation] = map_jobs(executor, jobs, on_result=on_result)
         tree_fitness, set_fitness = pair_fitness(

@@ -29,15 +29,15 @@ from dtcc.kinds.episodic import (
     Job,
     Mapper,
     better,
+    evaluation_seed,
     log_row,
     read_best,
     run_episodic,
     summary,
 )
 from dtcc.kinds.workspace import task_for
-from dtcc.rl.episodes import SeedKey
 from dtcc.run import Reporter, RunDir, RunOutcome, Saved, map_jobs
-from dtcc.run.seeds import generator, key
+from dtcc.run.seeds import generator
 
 __all__ = ["KIND", "RunOutcome", "evolve"]
 
@@ -67,7 +67,7 @@ class DiscreteGenerations:
         rng = generator(seed, "search", index)
         genotypes = self.ge.asked(rng)
         mapped = [self.mapper(g) for g in genotypes]
-        jobs = [Job.of(m, SeedKey(seed, key("evaluation", index, i)))
+        jobs = [Job.of(m, evaluation_seed(self.config, index, i))
                 for i, m in enumerate(mapped)]
         results: list[Evaluation] = map_jobs(executor, jobs, on_result=on_result)
         self.ge.tell([r.fitness for r in results])

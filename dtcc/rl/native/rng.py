@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from dtcc.jit import njit
-from dtcc.rl.episodes import Seed, root_fields
+from dtcc.rl.episodes import Seed, SplitSeed, branch_root, root_fields
 
 __all__ = ["branch_entropies", "branch_entropy", "entropy_words", "episode_stream",
            "next_double", "pcg64_words", "seed_integer", "seed_pcg64", "seed_state",
@@ -210,6 +210,8 @@ def branch_entropy(seed: Seed, branch: int) -> np.ndarray[Any, Any]:
 
 def branch_entropies(seed: Seed, branches: tuple[int, ...]) -> list[np.ndarray[Any, Any]]:
     """``branch_entropy`` of several branches of one seed, its own words read once."""
+    if isinstance(seed, SplitSeed):  # each branch from its own root
+        return [branch_entropies(branch_root(seed, b), (b,))[0] for b in branches]
     entropy, spawn_key = root_fields(seed)
     values = [entropy] if isinstance(entropy, int) else list(entropy or ())
     words = [w for v in values for w in entropy_words(int(v))]

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from numba import njit
 
-from dtcc.rl.episodes import BRANCHES, Seed, SeedKey, episode_seeds, generator
+from dtcc.rl.episodes import BRANCHES, Seed, SeedKey, SplitSeed, episode_seeds, generator
 from dtcc.rl.native.rng import (
     branch_entropies,
     branch_entropy,
@@ -46,7 +46,9 @@ def _q_state(entropy: np.ndarray) -> np.ndarray:  # type: ignore[type-arg]
 ROOTS = [3, 2**40 + 9, np.random.SeedSequence(5).spawn(4)[3],
          np.random.SeedSequence([1, 2, 3, 2**33]).spawn(2)[1].spawn(3)[2],
          np.random.SeedSequence(2**130 + 17, spawn_key=(7, 2**35)),
-         SeedKey(2**130 + 17, (7, 2**35)), SeedKey(0, (1, 4, 9))]
+         SeedKey(2**130 + 17, (7, 2**35)), SeedKey(0, (1, 4, 9)),
+         SplitSeed(SeedKey(3, (5,)), SeedKey(3, (1, 2, 8))),
+         SplitSeed(SeedKey(3, (1, 2, 8)), SeedKey(2**40, (5,)))]
 
 
 @pytest.mark.parametrize("root", ROOTS, ids=range(len(ROOTS)))

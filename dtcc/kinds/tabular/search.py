@@ -30,7 +30,7 @@ from dtcc.run.seeds import generator
 __all__ = ["STATE_FORMAT", "ScoredPopulation", "TableSearch", "TableSettings", "breed",
            "generation_rng", "initial", "merge"]
 
-STATE_FORMAT = "dtcc.kinds.tabular.search/1"
+STATE_FORMAT = "dtcc.tabular.search/1"
 Ints = NDArray[np.int64]
 Floats = NDArray[np.float64]
 

@@ -107,8 +107,8 @@ def fingerprint(config: TabularConfig) -> str:
 
 
 def legacy(data: dict[str, Any]) -> tuple[str, Saved] | None:
-    """A ``dtcc.kinds.tabular.checkpoint/1`` file (before the run framework), read as today's."""
-    if data.get("format") != "dtcc.kinds.tabular.checkpoint/1":
+    """A ``dtcc.tabular.checkpoint/1`` file (before the run framework), read as today's."""
+    if data.get("format") != "dtcc.tabular.checkpoint/1":
         return None
     return str(data.get("config")), Saved({"search": data.get("search")},
                                           check_rows(data.get("log"), "checkpoint.json"))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import typer
@@ -13,11 +14,38 @@ from dtcc.validate import check_int, check_number
 
 __all__ = ["EXIT", "register"]
 
-EXIT = {"holds": 0, "fails": 1, "unknown": 3}
+EXIT = {"holds": 0, "fails": 1, "unknown": 3, "vacuous": 4}
 """Exit status per verdict (2 is an error, as for every dtcc command)."""
 
 
 def _text(result: Verdict, names: list[str]) -> str:
+    notes = [_note(text, where, result, names) for text, where in result.outside]
+    return "\n".join([_verdict(result, names), *notes])
+
+
+def _bounds(result: Verdict, names: list[str], text: str) -> str:
+    """The bounds of the inputs ``text`` names (by name or as ``x[i]``)."""
+    read = [i for i, n in enumerate(names)
+            if re.search(rf"(?<![A-Za-z0-9_]){re.escape(n)}(?![A-Za-z0-9_])", text)
+            or re.search(rf"x\s*\[\s*{i}\s*\]", text)]
+    return ", ".join(f"{names[i]} in [{result.box[i][0]:.6g}, {result.box[i][1]:.6g}]"
+                     for i in read or range(len(names)))
+
+
+def _note(text: str, where: str, result: Verdict, names: list[str]) -> str:
+    if where == "never":
+        return (f"  the assumption {text!r} holds at no observation within the enforced "
+                f"bounds ({_bounds(result, names, text)})")
+    return (f"  the assumption {text!r} reaches outside the enforced bounds and holds at every "
+            "observation within them: it restricts nothing")
+
+
+def _verdict(result: Verdict, names: list[str]) -> str:
+    if result.verdict == "vacuous":
+        why = ("" if any(where == "never" for _, where in result.outside)
+               else "; the assumptions contradict each other there")
+        return ("vacuous: no observation within the enforced bounds satisfies the "
+                f"assumptions{why}, so the claim says nothing about the policy")
     if result.verdict == "holds":
         return (f"holds: proven on all {result.paths} paths for every observation within "
                 "the enforced bounds (exact rational LP, float rounding covered)")
@@ -62,7 +90,7 @@ def _verify(
     agent: str | None = typer.Option(None, "--agent", help="Team files: the agent whose "
                                      "tree to read (over the 34 stage features)."),
 ) -> int:
-    """Prove (exit 0), refute with a confirmed counterexample (1), or say unknown (3)."""
+    """Prove (0), refute with a confirmed counterexample (1), unknown (3), vacuous (4)."""
     check_int("--search", search, 0)
     check_int("--seed", seed, 0)
     check_number("--timeout", timeout, 0.0)

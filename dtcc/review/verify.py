@@ -13,6 +13,13 @@ running the policy on that double observation confirms it. Tests the LP cannot r
 then looks for a concrete counterexample, and without one the verdict is **unknown**: a
 proof is never claimed without one.
 
+Before any path, the assumptions are checked against the box with the same exact LP: when
+no observation in the box satisfies them all (``theta > 1`` where θ never exceeds 0.419,
+or ``theta > 0.1`` with ``theta < 0.05``) the verdict is **vacuous**, never "holds": a
+claim about no observation says nothing. An assumption that alone is empty in the box, or
+true at every observation in it (its boundary lies outside the bounds, so it restricts
+nothing), is listed in ``outside`` as ``"never"`` or ``"always"``.
+
 Each path's proof has a time limit (``timeout``, :data:`PATH_SECONDS` by default); a path
 that runs over it is undecided like a non-linear one, and counted in ``timed_out``. The
 rows reach the LP in one canonical order, so the verdict, the counterexample and the JSON
@@ -25,7 +32,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterator, Sequence
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from fractions import Fraction
 from typing import Any, Literal
 
@@ -54,7 +61,7 @@ PATH_SECONDS = 5.0
 class Verdict:
     """The outcome of ``verify``; ``to_json`` is what ``dtcc verify --json`` prints."""
 
-    verdict: Literal["holds", "fails", "unknown"]
+    verdict: Literal["holds", "fails", "unknown", "vacuous"]
     paths: int
     counterexample: tuple[float, ...] | None = None
     leaf: int | None = None
@@ -65,12 +72,16 @@ class Verdict:
     box: Box = field(default=())
     timed_out: int = 0
     timeout: float | None = PATH_SECONDS
+    outside: tuple[tuple[str, Literal["never", "always"]], ...] = ()
+    """Assumptions that hold at no observation of the box, or at every one of them."""
 
     def to_json(self) -> dict[str, Any]:
         """Plain JSON data (infinite bounds as null)."""
         data = asdict(self)
         data["counterexample"] = None if self.counterexample is None else list(
             self.counterexample)
+        data["outside"] = [{"assumption": text, "within_bounds": where}
+                           for text, where in self.outside]
         data["box"] = [[_finite(lo), _finite(hi)] for lo, hi in self.box]
         return data
 
@@ -109,10 +120,13 @@ def verify(policy: Policy, assume: Sequence[str], expect: str, *, search: int = 
         conditions = [Compare(c.op, substitute(c.left, derived), substitute(c.right, derived))
                       for c in conditions]
     expectation = parse_expectation(expect, view.program)
+    outside = tuple(_outside(view.box, assume, conditions, timeout))
     assumed = view.box
     for test in conditions:
         assumed = tighten(assumed, test, test.op)
     leaves = list(paths(view.program.tree, view.raw_tree))
+    if _empty(view.box, [(test, test.op) for test in conditions], timeout):
+        return Verdict("vacuous", len(leaves), box=view.box, timeout=timeout, outside=outside)
     undecided = timed_out = 0
     for leaf, steps in leaves:
         if expectation.holds(leaf):
@@ -125,17 +139,58 @@ def verify(policy: Policy, assume: Sequence[str], expect: str, *, search: int = 
         if found is True:
             continue
         if found is not None:
-            return _fails(view, found, len(leaves), confirm, timeout=timeout)
+            return _replace(_fails(view, found, len(leaves), confirm, timeout=timeout),
+                                outside)
         undecided += 1
     if not undecided:
-        return Verdict("holds", len(leaves), box=view.box, timeout=timeout)
+        return Verdict("holds", len(leaves), box=view.box, timeout=timeout, outside=outside)
     rng = np.random.default_rng(seed)
     for obs in _samples(view, conditions, rng, search):
         if _violates(view, obs, conditions, expectation):
-            return _fails(view, obs, len(leaves), confirm, undecided, search, timed_out,
-                          timeout)
+            return _replace(_fails(view, obs, len(leaves), confirm, undecided, search,
+                                   timed_out, timeout), outside)
     return Verdict("unknown", len(leaves), undecided=undecided, searched=search, box=view.box,
-                   timed_out=timed_out, timeout=timeout)
+                   timed_out=timed_out, timeout=timeout, outside=outside)
+
+
+def _replace(verdict: Verdict, outside: tuple[tuple[str, Literal["never", "always"]], ...]
+             ) -> Verdict:
+    return replace(verdict, outside=outside)
+
+
+def _empty(box: Box, tests: Sequence[tuple[Compare, str]], timeout: float | None) -> bool:
+    """Whether no observation in ``box`` passes every ``test`` as ``op`` (proven, else False).
+
+    The rows are what the float tests let through, widened by their rounding (``learn``),
+    so an empty real region means no double observation either. A test reading no input
+    is evaluated as at run time; a non-linear one restricts nothing here.
+    """
+    region = box
+    for test, op in tests:
+        region = tighten(region, test, op)
+    if any(lo > hi for lo, hi in region):
+        return True
+    rows: list[Constraint] = []
+    for test, op in tests:
+        if not any(True for side in (test.left, test.right) for _ in expr_vars(side)):
+            if holds_at(test, ()) != (op == test.op):
+                return True
+            continue
+        rows += learn(test, op, region)
+    try:
+        return not feasible(rows, region, Deadline(timeout))
+    except Timeout:
+        return False
+
+
+def _outside(box: Box, texts: Sequence[str], conditions: Sequence[Compare],
+             timeout: float | None) -> Iterator[tuple[str, Literal["never", "always"]]]:
+    """The assumptions whose boundary lies outside the box: empty in it, or all of it."""
+    for text, test in zip(texts, conditions, strict=True):
+        if _empty(box, [(test, test.op)], timeout):
+            yield text, "never"
+        elif _empty(box, [(test, NEGATION[test.op])], timeout):
+            yield text, "always"
 
 
 def _path(view: Subject, assumed: Box, steps: Sequence[Step], conditions: Sequence[Compare],

@@ -101,7 +101,7 @@ def _linear_tree(rng: np.random.Generator) -> Tree:
 def cross_check(trees: int, seed: int) -> tuple[dict[str, int], list[str]]:
     """verify against dense sampling on random trees: verdict counts and mismatches."""
     rng = np.random.default_rng(seed)
-    seen = {"holds": 0, "fails": 0, "unknown": 0}
+    seen = {"holds": 0, "fails": 0, "unknown": 0, "vacuous": 0}
     wrong = []
     for _ in range(trees):
         tree = _linear_tree(rng)
@@ -113,6 +113,8 @@ def cross_check(trees: int, seed: int) -> tuple[dict[str, int], list[str]]:
         seen[result.verdict] += 1
         if result.verdict == "holds" and _dense(policy, lambda a, b, t=threshold: a > t, bad):
             wrong.append(f"holds, but sampling breaks it: {tree}")
+        if result.verdict == "vacuous" and any(a > threshold for a in GRID):
+            wrong.append(f"vacuous, but position > {threshold} holds inside the box: {tree}")
         if result.verdict == "fails" and result.counterexample is not None:
             a, b = result.counterexample
             if not (a > threshold and act(policy.program, (a, b)) == bad):
@@ -124,7 +126,7 @@ def test_lp_verdicts_match_dense_sampling_on_random_trees() -> None:
     seen, wrong = cross_check(60, seed=1)
     assert not wrong, wrong[:3]
     assert seen["holds"] >= 5 and seen["fails"] >= 5  # both verdicts really occur
-    assert seen["unknown"] <= 6, seen
+    assert seen["unknown"] <= 6 and seen["vacuous"] == 0, seen
 
 
 def test_the_cross_check_fails_when_the_lp_is_wrong(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -132,7 +134,7 @@ def test_the_cross_check_fails_when_the_lp_is_wrong(monkeypatch: pytest.MonkeyPa
     monkeypatch.setattr(importlib.import_module("dtcc.review.verify"), "feasible",
                         lambda rows, box, deadline=None: False)
     seen, wrong = cross_check(30, seed=1)
-    assert wrong and seen["holds"] == 30
+    assert wrong and seen["vacuous"] == 30
 
 
 def test_oblique_assumption_is_proven_within_bare_bounds() -> None:

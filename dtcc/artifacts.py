@@ -7,6 +7,12 @@ target replaced, a character device or FIFO (``/dev/null``, ``/dev/stdout``, a p
 written through, and a directory or other special file is refused with one line. New files
 get the mode the user's umask gives (as ``open`` would), not ``mkstemp``'s 0600, so group
 reviewers can read a rule sheet.
+
+A command never replaces what the user owns by accident: :func:`check_output`, called before
+any work, refuses a path that already exists (a symlink included: it names the link and
+where it points) unless the user gave ``--force``, and refuses a path that is the command's
+input even with ``--force``. A target that cannot be written (a read-only directory, an
+immutable file) is one line naming it.
 """
 
 from __future__ import annotations
@@ -15,12 +21,13 @@ import json
 import os
 import stat
 import tempfile
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
 from dtcc.errors import DtccError
 
-__all__ = ["ensure_writable_dir", "write_bytes", "write_json", "write_text"]
+__all__ = ["check_output", "ensure_writable_dir", "write_bytes", "write_json", "write_text"]
 
 
 def write_text(path: str | os.PathLike[str], text: str) -> Path:
@@ -52,10 +59,46 @@ def write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
             handle.flush()
             os.fsync(handle.fileno())
         os.replace(tmp, target)
+    except OSError as exc:  # an immutable file, a full disk: the old file stays as it was
+        Path(tmp).unlink(missing_ok=True)
+        raise DtccError(str(target), f"cannot write here ({exc.strerror or exc})") from None
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
     return target
+
+
+def check_output(path: str | os.PathLike[str], *, force: bool = False,
+                 inputs: Iterable[str | os.PathLike[str]] = ()) -> Path:
+    """Refuse, in one line, to write ``path`` over the user's file or into an input.
+
+    A device or FIFO (``/dev/stdout``) is written through and replaces nothing; any other
+    existing path (a symlink too) needs ``force``. A path that is one of ``inputs`` (itself
+    or through a link) is refused even with ``force``. Call it before the long work.
+
+    Returns:
+        ``path`` as a ``Path``.
+    """
+    target = Path(path)
+    for source in inputs:
+        if _same_file(target, Path(source)):
+            raise DtccError(str(target), f"is the input {source}; write the result to "
+                            "another file")
+    kind = _existing_kind(target)
+    if kind in ("none", "stream") or force:
+        return target
+    if kind == "link":
+        raise DtccError(str(target), f"is a symbolic link to {os.readlink(target)}; give "
+                        "--force to replace the file it points to")
+    raise DtccError(str(target), "already exists; give --force to replace it")
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    """Whether ``a`` and ``b`` are one file (through links), or would be once written."""
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        return a.resolve() == b.resolve()
 
 
 def _existing_kind(target: Path) -> str:

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import typer
 
+from dtcc.artifacts import check_output
 from dtcc.kinds.registry import SimplifyRequest, kind_for_artifact
 from dtcc.validate import check_int
 
@@ -31,6 +32,8 @@ def _simplify(
     rounded: bool = typer.Option(False, "--round", help="Then round every constant to the "
                                  "shortest decimal that keeps every decision on the test "
                                  "episodes' states (and the test score)."),
+    force: bool = typer.Option(False, "--force", help="Replace --out if it is already there "
+                               "(never the input)."),
 ) -> None:
     """Simplify a policy: proven rewrites, then (unless --proof-only) visit pruning.
 
@@ -39,8 +42,10 @@ def _simplify(
     """
     check_int("--episodes", episodes, 1)
     check_int("--seed", seed, 0)
+    check_output(out, force=force, inputs=(policy_path,))
     kind, artifact = kind_for_artifact(policy_path)
-    kind.simplify(artifact, SimplifyRequest(out, episodes, seed, proof_only, data, rounded))
+    kind.simplify(artifact, SimplifyRequest(out, episodes, seed, proof_only, data, rounded,
+                                            force))
 
 
 def register(app: typer.Typer) -> None:

@@ -46,6 +46,8 @@ def _test(
                                           "episode (default: the team file's, 500)."),
     max_steps: int | None = typer.Option(None, "--max-steps", help="Vision pipelines: cap "
                                          "each episode at N steps (default: full episodes)."),
+    force: bool = typer.Option(False, "--force", help="Replace the PNG if it is already "
+                               "there."),
 ) -> None:
     """Test a policy greedily (learning off), or score a tabular one on a CSV table.
 
@@ -54,7 +56,8 @@ def _test(
     """
     kind, artifact = kind_for_artifact(policy_path)
     kind.test(artifact, TestRequest(episodes, seed, as_json, baseline, noise, horizon, plot,
-                                    regions, inputs, record, data, max_cycles, max_steps))
+                                    regions, inputs, record, data, max_cycles, max_steps,
+                                    force))
 
 
 def register(app: typer.Typer) -> None:

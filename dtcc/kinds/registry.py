@@ -130,6 +130,8 @@ class TestRequest:
     data: Path | None = None
     max_cycles: int | None = None
     max_steps: int | None = None
+    force: bool = False
+    """Replace an existing figure (``--plot``, ``noise.png``...); never the policy itself."""
 
     def refuse(self, kind: str, *names: str) -> None:
         """One line naming the given options that ``kind`` does not take."""
@@ -150,6 +152,8 @@ class SimplifyRequest:
     proof_only: bool = False
     data: Path | None = None
     rounded: bool = False
+    force: bool = False
+    """Replace an existing ``out`` (never the input): the command checked it before the work."""
 
 
 @dataclass(frozen=True)

@@ -124,10 +124,10 @@ def test_tabular_simplify_from_the_cli(tmp_path: Path, capsys: pytest.CaptureFix
     out = tmp_path / "simple.policy.json"
     assert main(["simplify", str(path), "-o", str(out), "--data", str(IRIS)]) == 0
     assert load(out).metrics["splits"] == 2
-    assert main(["simplify", str(path), "-o", str(out)]) == 0  # no data: proven passes only
+    assert main(["simplify", str(path), "-o", str(out), "--force"]) == 0  # proven passes only
     capsys.readouterr()
     assert main(["simplify", str(learned_cartpole().save(tmp_path / "c.policy.json")),
-                 "-o", str(out), "--data", str(IRIS)]) == 2
+                 "-o", str(out), "--data", str(IRIS), "--force"]) == 2
     assert "--data: applies to tabular policies" in capsys.readouterr().err
 
 

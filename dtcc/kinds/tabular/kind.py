@@ -79,7 +79,7 @@ def _test(artifact: Artifact, request: TestRequest) -> dict[str, Any]:
     from dtcc.kinds.policies import print_figures
 
     request.refuse("tabular policies", "baseline", "max_cycles", "max_steps", "noise",
-                   "horizon", "plot", "regions", "inputs", "record")
+                   "horizon", "plot", "regions", "inputs", "record", "force")
     if request.data is None:
         raise ConfigError("dtcc test", f"{artifact.path} is a tabular policy: give --data FILE")
     scores = score_table(artifact, request.data)

@@ -74,7 +74,7 @@ def _test(artifact: Artifact, request: TestRequest) -> dict[str, Any]:
     from dtcc.kinds.team.testing import test_random, test_team
 
     request.refuse("team files", "noise", "horizon", "plot", "regions", "inputs", "record",
-                   "data", "max_steps")
+                   "data", "max_steps", "force")
     check_int("--episodes", request.episodes, 1)
     check_int("--seed", request.seed, 0)
     if request.max_cycles is not None:

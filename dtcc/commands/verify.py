@@ -50,9 +50,14 @@ def _verdict(result: Verdict, names: list[str]) -> str:
         return (f"holds: proven on all {result.paths} paths for every observation within "
                 "the enforced bounds (exact rational LP, float rounding covered)")
     if result.verdict == "unknown":
+        tried = result.tried or {}
+        parts = ", ".join(f"{tried.get(key, 0)} {label}" for key, label in (
+            ("vertices", "vertices of the assumed region"),
+            ("hyperplanes", "points on or beside the tests' hyperplanes"),
+            ("samples", "seeded samples")))
         return (f"unknown: {result.undecided} of {result.paths} paths not decided "
-                f"({_why(result)}); no counterexample in {result.searched} searched "
-                "observations — not a proof")
+                f"({_why(result)}); no counterexample in {result.searched} observations "
+                f"tried ({parts}) — not a proof")
     assert result.counterexample is not None
     shown = ", ".join(f"{n} = {v!r}" for n, v in zip(names, result.counterexample, strict=True))
     lines = [f"fails: counterexample {shown}", f"  the policy answers {result.answer} "
@@ -79,8 +84,9 @@ def _verify(
                                      "e.g. 'theta > 0.1' (repeat for several)."),
     expect: str = typer.Option(..., "--expect", help="The answer expected, e.g. "
                                "'action == push_right' or 'action != 0'."),
-    search: int = typer.Option(2000, "--search", help="Observations the fallback search "
-                               "may try on paths the LP cannot decide."),
+    search: int = typer.Option(2000, "--search", help="Seeded samples the fallback search "
+                               "tries (after the region's vertices and the points beside "
+                               "each hyperplane) on paths the LP cannot decide."),
     seed: int = typer.Option(0, "--seed", help="Seed of the fallback search."),
     timeout: float = typer.Option(PATH_SECONDS, "--timeout", help="Seconds the proof of one "
                                   "path may take; a path over it is undecided (unknown)."),

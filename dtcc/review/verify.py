@@ -9,9 +9,13 @@ rows contain every double the float test lets through. If the exact LP finds the
 infeasible for every offending leaf, the property **holds** for every observation in the
 box. A feasible path yields the LP's deepest point; it only becomes a **fails** verdict once
 running the policy on that double observation confirms it. Tests the LP cannot read
-(non-linear, or unbounded rounding) leave a path undecided; a seeded, bounded random search
-then looks for a concrete counterexample, and without one the verdict is **unknown**: a
-proof is never claimed without one.
+(non-linear, or unbounded rounding) leave a path undecided; a search then looks for a
+concrete counterexample, and without one the verdict is **unknown**: a proof is never
+claimed without one. The search tries, in order, the vertices of the assumed region (the
+box narrowed by the bare assumptions; 2^n corners, or a seeded 256 of them), points on and
+one step beside every hyperplane of the tree's linear tests and the assumptions (projected
+from the region's centre and each undecided path's), and ``search`` seeded samples, half
+in the assumed region and half in the undecided paths' regions; ``tried`` counts each kind.
 
 Before any path, the assumptions are checked against the box with the same exact LP: when
 no observation in the box satisfies them all (``theta > 1`` where θ never exceeds 0.419,
@@ -44,7 +48,7 @@ from dtcc.ir.nodes import Compare, Const, Leaf
 from dtcc.ir.walk import expr_vars
 from dtcc.passes.deadcode import NEGATION, feasible, learn, tighten, witness
 from dtcc.passes.exact_lp import Deadline, Timeout
-from dtcc.passes.linear import Constraint
+from dtcc.passes.linear import Constraint, compare_form
 from dtcc.policy import Policy
 from dtcc.review.conditions import Expectation, parse_assumption, parse_expectation
 from dtcc.review.confirm import confirmed
@@ -72,6 +76,8 @@ class Verdict:
     box: Box = field(default=())
     timed_out: int = 0
     timeout: float | None = PATH_SECONDS
+    tried: dict[str, int] | None = None
+    """Observations the search tried before "unknown": vertices, hyperplanes, samples."""
     outside: tuple[tuple[str, Literal["never", "always"]], ...] = ()
     """Assumptions that hold at no observation of the box, or at every one of them."""
 
@@ -125,6 +131,7 @@ def verify(policy: Policy, assume: Sequence[str], expect: str, *, search: int = 
     for test in conditions:
         assumed = tighten(assumed, test, test.op)
     leaves = list(paths(view.program.tree, view.raw_tree))
+    regions: list[Box] = []
     if _empty(view.box, [(test, test.op) for test in conditions], timeout):
         return Verdict("vacuous", len(leaves), box=view.box, timeout=timeout, outside=outside)
     undecided = timed_out = 0
@@ -135,6 +142,7 @@ def verify(policy: Policy, assume: Sequence[str], expect: str, *, search: int = 
             found = _path(view, assumed, steps, conditions, expectation, Deadline(timeout))
         except Timeout:
             undecided, timed_out = undecided + 1, timed_out + 1
+            regions.append(_region(assumed, steps))
             continue
         if found is True:
             continue
@@ -142,20 +150,33 @@ def verify(policy: Policy, assume: Sequence[str], expect: str, *, search: int = 
             return _replace(_fails(view, found, len(leaves), confirm, timeout=timeout),
                                 outside)
         undecided += 1
+        regions.append(_region(assumed, steps))
     if not undecided:
         return Verdict("holds", len(leaves), box=view.box, timeout=timeout, outside=outside)
+    tried = {"vertices": 0, "hyperplanes": 0, "samples": 0}
     rng = np.random.default_rng(seed)
-    for obs in _samples(view, conditions, rng, search):
+    for kind, obs in _search(view, conditions, assumed, regions, rng, search):
+        tried[kind] += 1
         if _violates(view, obs, conditions, expectation):
-            return _replace(_fails(view, obs, len(leaves), confirm, undecided, search,
-                                   timed_out, timeout), outside)
-    return Verdict("unknown", len(leaves), undecided=undecided, searched=search, box=view.box,
-                   timed_out=timed_out, timeout=timeout, outside=outside)
+            return _replace(_fails(view, obs, len(leaves), confirm, undecided,
+                                   sum(tried.values()), timed_out, timeout), outside, tried)
+    return Verdict("unknown", len(leaves), undecided=undecided, searched=sum(tried.values()),
+                   box=view.box, timed_out=timed_out, timeout=timeout, tried=tried,
+                   outside=outside)
 
 
-def _replace(verdict: Verdict, outside: tuple[tuple[str, Literal["never", "always"]], ...]
-             ) -> Verdict:
-    return replace(verdict, outside=outside)
+def _replace(verdict: Verdict, outside: tuple[tuple[str, Literal["never", "always"]], ...],
+             tried: dict[str, int] | None = None) -> Verdict:
+    return replace(verdict, outside=outside, tried=tried)
+
+
+def _region(assumed: Box, steps: Sequence[Step]) -> Box:
+    """The assumed box narrowed by the bare tests on a path."""
+    region = assumed
+    for step in steps:
+        region = tighten(region, step.raw, step.raw.op if step.taken else
+                         NEGATION[step.raw.op])
+    return region
 
 
 def _empty(box: Box, tests: Sequence[tuple[Compare, str]], timeout: float | None) -> bool:
@@ -200,10 +221,7 @@ def _path(view: Subject, assumed: Box, steps: Sequence[Step], conditions: Sequen
     Raises:
         Timeout: the proof did not finish before ``deadline``.
     """
-    region = assumed
-    for step in steps:
-        region = tighten(region, step.raw, step.raw.op if step.taken else
-                         NEGATION[step.raw.op])
+    region = _region(assumed, steps)
     given = [row for test in conditions for row in learn(test, test.op, region)]
     rows = _path_rows(steps, region)
     if rows is None or not feasible([*rows, *given], region, deadline):
@@ -276,19 +294,108 @@ def _constants(view: Subject, conditions: Sequence[Compare]) -> list[float]:
                                                              math.nextafter(c, -math.inf))})
 
 
-def _samples(view: Subject, conditions: Sequence[Compare], rng: np.random.Generator,
-             count: int) -> Iterator[tuple[float, ...]]:
-    """Seeded observations: thresholds ± 1 ulp, zeros, bounds, and log-spread magnitudes."""
+_CORE = 1e3
+"""Uniform samples and centres use each bound clipped to ±1e3 (CartPole's ±3.4e38 is a
+bound of the float32 space, not a range to spread samples over)."""
+_VERTICES = 256
+_NUDGES = (1e-15, 1e-12, 1e-9, 1e-6, 1e-3)
+
+
+def _search(view: Subject, conditions: Sequence[Compare], assumed: Box, regions: Sequence[Box],
+            rng: np.random.Generator, count: int) -> Iterator[tuple[str, tuple[float, ...]]]:
+    """The observations the search tries, each tagged with its kind (in a fixed order)."""
+    if not any(lo > hi for lo, hi in assumed):
+        for obs in _vertices(assumed, rng):
+            yield "vertices", obs
+    centres = [_centre(box) for box in (assumed, *regions) if not any(lo > hi for lo, hi in box)]
+    for obs in _beside(view, conditions, centres):
+        yield "hyperplanes", obs
     pool = [0.0, -0.0, *_constants(view, conditions)]
-    for _ in range(count):
-        row = []
-        for lo, hi in view.box:
-            if rng.random() < 0.4:
-                value = float(rng.choice(pool))
-            else:
-                value = float(rng.normal() * 10.0 ** rng.uniform(-3, 3))
-            row.append(min(max(value, lo), hi))
-        yield tuple(row)
+    boxes = [b for b in (assumed, *regions) if not any(lo > hi for lo, hi in b)] or [view.box]
+    for k in range(count):
+        box = boxes[0] if k % 2 == 0 or len(boxes) == 1 else boxes[1 + (k // 2) % (len(boxes) - 1)]
+        yield "samples", tuple(_sample(lo, hi, pool, rng) for lo, hi in box)
+
+
+def _vertices(box: Box, rng: np.random.Generator) -> Iterator[tuple[float, ...]]:
+    """Every corner of ``box``, or a seeded ``_VERTICES`` of them past eight inputs."""
+    n = len(box)
+    if n <= 8:
+        codes: Sequence[int] = range(2 ** n)
+    else:
+        codes = sorted({int(rng.integers(0, 2 ** min(n, 62))) for _ in range(_VERTICES)})
+    for code in codes:
+        yield tuple(float(hi if code >> i & 1 else lo) for i, (lo, hi) in enumerate(box))
+
+
+def _core(lo: float, hi: float) -> tuple[float, float]:
+    """``[lo, hi]`` clipped to ±``_CORE`` when that leaves something, else a span at its end."""
+    a, b = max(lo, -_CORE), min(hi, _CORE)
+    if a <= b:
+        return a, b
+    return (lo, min(hi, lo + abs(lo))) if lo > 0 else (max(lo, hi - abs(hi)), hi)
+
+
+def _centre(box: Box) -> tuple[float, ...]:
+    return tuple((a + b) / 2 for a, b in (_core(lo, hi) for lo, hi in box))
+
+
+def _sample(lo: float, hi: float, pool: Sequence[float], rng: np.random.Generator) -> float:
+    """Thresholds ± 1 ulp and zeros, uniform in the core of the bounds, or log-spread."""
+    roll = rng.random()
+    if roll < 0.3:
+        value = float(rng.choice(pool))
+    elif roll < 0.7:
+        a, b = _core(lo, hi)
+        value = float(rng.uniform(a, b))
+    else:
+        value = float(rng.normal() * 10.0 ** rng.uniform(-3, 3))
+    return min(max(value, lo), hi)
+
+
+def _beside(view: Subject, conditions: Sequence[Compare],
+            centres: Sequence[tuple[float, ...]]) -> Iterator[tuple[float, ...]]:
+    """Points on every hyperplane ``w·x + c = 0`` (projected centres) and just off it."""
+    from dtcc.ir.walk import splits
+
+    planes: list[tuple[np.ndarray, float]] = []
+    seen: set[tuple[tuple[int, float], ...]] = set()
+    for test in [s.test for s in splits(view.raw_tree)] + list(conditions):
+        found = compare_form(test)
+        if found is None or found[0].is_constant:
+            continue
+        key = tuple((i, float(w)) for i, w in found[0].coeffs) + ((-1, float(found[0].const)),)
+        if key in seen:
+            continue
+        seen.add(key)
+        w = np.zeros(len(view.box))
+        for i, weight in found[0].coeffs:
+            if i < len(w):
+                w[i] = float(weight)
+        if np.all(np.isfinite(w)) and np.any(w):
+            planes.append((w, float(found[0].const)))
+    for w, const in planes:
+        norm = float(np.dot(w, w))
+        unit = w / math.sqrt(norm)
+        for centre in centres:
+            base = np.asarray(centre)
+            on = base - (float(np.dot(w, base)) + const) / norm * w
+            if not np.all(np.isfinite(on)):
+                continue
+            scale = max(float(np.max(np.abs(on))), 1e-3)
+            yield _clip(on, view.box)
+            for step in _NUDGES:
+                for sign in (1.0, -1.0):
+                    yield _clip(on + sign * step * scale * unit, view.box)
+            for j in np.flatnonzero(w).tolist():
+                for toward in (math.inf, -math.inf):
+                    moved = on.copy()
+                    moved[j] = math.nextafter(float(on[j]), toward)
+                    yield _clip(moved, view.box)
+
+
+def _clip(point: np.ndarray, box: Box) -> tuple[float, ...]:
+    return tuple(min(max(float(v), lo), hi) for v, (lo, hi) in zip(point, box, strict=True))
 
 
 def _fails(view: Subject, obs: tuple[float, ...], n_paths: int, confirm: bool,

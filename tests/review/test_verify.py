@@ -68,7 +68,8 @@ def test_non_linear_tests_give_unknown_never_a_proof(capsys: pytest.CaptureFixtu
     policy = _policy(parse("if position * position < -1 then action(1) else action(0)",
                            get_task("MountainCar-v0").signature))
     result = verify(policy, [], "action == left", search=300, confirm=False)
-    assert result.verdict == "unknown" and result.undecided == 1 and result.searched == 300
+    assert result.verdict == "unknown" and result.undecided == 1
+    assert result.tried is not None and result.tried["samples"] == 300
     # ...but a reachable non-linear violation is found by the search and confirmed.
     found = _policy(parse("if position * velocity < 0.01 then action(1) else action(0)",
                           get_task("MountainCar-v0").signature))
@@ -111,7 +112,10 @@ def cross_check(trees: int, seed: int) -> tuple[dict[str, int], list[str]]:
         result = verify(policy, [f"position > {threshold}"], f"action != {bad}", search=200,
                         confirm=False, box=BOX)
         seen[result.verdict] += 1
-        if result.verdict == "holds" and _dense(policy, lambda a, b, t=threshold: a > t, bad):
+        def above(a: float, b: float, t: float = threshold) -> bool:
+            return a > t
+
+        if result.verdict == "holds" and _dense(policy, above, bad):
             wrong.append(f"holds, but sampling breaks it: {tree}")
         if result.verdict == "vacuous" and any(a > threshold for a in GRID):
             wrong.append(f"vacuous, but position > {threshold} holds inside the box: {tree}")

@@ -144,13 +144,12 @@ def test_test_data_says_every_row_is_scored(tmp_path: Path,
 
 def test_test_data_json_never_prints_nan(tmp_path: Path,
                                          capsys: pytest.CaptureFixture[str]) -> None:
-    """Item 11: no known label makes balanced accuracy NaN, which is not JSON: null."""
+    """No known label once made balanced accuracy NaN (not JSON); now it is refused."""
     table = IRIS.read_text().replace("setosa", "s").replace("versicolor", "v") \
         .replace("virginica", "g")
     (tmp_path / "unknown.csv").write_text(table)
     path = str(iris_policy().save(tmp_path / "iris.policy.json"))
-    assert main(["test", path, "--data", str(tmp_path / "unknown.csv"), "--json"]) == 0
-    text = capsys.readouterr().out
-    assert "NaN" not in text
-    scores = json.loads(text)
-    assert scores["balanced_accuracy"] is None and scores["unknown_labels"] == 150
+    assert main(["test", path, "--data", str(tmp_path / "unknown.csv"), "--json"]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and "NaN" not in captured.err
+    assert "150 rows have labels the policy does not know" in captured.err

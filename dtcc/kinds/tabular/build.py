@@ -23,7 +23,7 @@ from dtcc.errors import DtccError
 from dtcc.grammar import Grammar
 from dtcc.ir.nodes import Tree
 from dtcc.ir.walk import leaves
-from dtcc.kinds.tabular.data import read_csv
+from dtcc.kinds.tabular.data import class_order, read_csv
 from dtcc.kinds.tabular.objectives import Data
 from dtcc.kinds.tabular.vector import leaf_ids, predict, program_leaf_ids
 from dtcc.metrics import summary
@@ -102,15 +102,17 @@ def score_policy(policy: Policy, data: str | Path, target: str | None = None) ->
     """Score a tabular policy on a CSV table: what ``dtcc test POLICY --data FILE`` reports.
 
     Feature columns are found by the inputs' labels (the original column names); the target
-    column is ``target`` or, by default, the one the task id ``NAME:TARGET`` names. Labels the
-    policy does not know count as wrong answers and are reported as ``unknown_labels``.
+    column is ``target`` or, by default, the one the task id ``NAME:TARGET`` names. Every
+    label must be one of the policy's classes (a table may lack some of them): a table
+    labelled otherwise (relabelled ``0/1/2``, a renamed class) has no honest score.
 
     Returns:
-        ``accuracy``, ``balanced_accuracy``, ``rows`` and ``unknown_labels`` for a
-        classifier; ``mse`` and ``rows`` for a regression tree.
+        ``accuracy``, ``balanced_accuracy`` and ``rows`` for a classifier; ``mse`` and
+        ``rows`` for a regression tree.
 
     Raises:
-        DtccError: not a tabular policy, or the table lacks a column the policy reads.
+        DtccError: not a tabular policy, the table lacks a column the policy reads, has a
+            missing cell, or has labels that are not the policy's classes.
     """
     program = policy.program
     if program.task_kind != "tabular":
@@ -126,11 +128,23 @@ def score_policy(policy: Policy, data: str | Path, target: str | None = None) ->
         truth = np.array([float(v) for v in table.labels])
         return {"mse": float(np.mean((pred - truth) ** 2)), "rows": table.rows}
     index = {name: k for k, name in enumerate(program.outputs.names)}
-    known = np.array([label in index for label in table.labels])
-    classes = np.array([index.get(label, -1) for label in table.labels], dtype=np.int64)
-    hits = (pred == classes) & known
-    return {**_class_scores(hits, classes[known], hits[known], len(index)),
-            "rows": table.rows, "unknown_labels": int((~known).sum())}
+    _check_labels(table.labels, index, str(data))
+    classes = np.array([index[label] for label in table.labels], dtype=np.int64)
+    hits = pred == classes
+    return {**_class_scores(hits, classes, hits, len(index)), "rows": table.rows}
+
+
+def _check_labels(labels: tuple[str, ...], index: dict[str, int], where: str) -> None:
+    """One line when some rows' labels are not the policy's classes."""
+    unknown = [label for label in labels if label not in index]
+    if not unknown:
+        return
+    distinct = class_order(unknown)
+    shown = ", ".join(repr(label) for label in distinct[:6]) + (", …" if len(distinct) > 6
+                                                                  else "")
+    raise DtccError(where, f"{len(unknown)} rows have labels the policy does not know "
+                    f"({shown}); its classes are {', '.join(index)}: give a table labelled "
+                    "as the policy's training table was")
 
 
 def _class_scores(hits: NDArray[np.bool_], known_classes: Ints, known_hits: NDArray[np.bool_],

@@ -1,10 +1,11 @@
 """Read a CSV table into numpy arrays with the standard ``csv`` module (no pandas needed).
 
 A table is a header row naming the columns, then one row per example. Feature cells must be
-numbers (an empty cell or ``nan`` is a missing value, NaN, which takes a tree's ``else``
-branch everywhere); target cells are labels (classification) or numbers (regression); the
-optional group column holds any text (the thesis keeps each patient's rows together).
-Every problem is one ``DtccError`` naming ``file:line`` and the column.
+numbers; a missing one (an empty cell, ``nan``, ``NA``) is refused with its line, row and
+column, since dtcc does not guess values (fill or drop such rows first: a NaN would quietly
+take every tree's ``else`` branch). Target cells are labels (classification) or numbers
+(regression); the optional group column holds any text (the thesis keeps each patient's
+rows together). Every problem is one ``DtccError`` naming ``file:line`` and the column.
 """
 
 from __future__ import annotations
@@ -137,7 +138,7 @@ def read_csv(path: str | Path, target: str, features: Sequence[str] = (),
 
     Raises:
         DtccError: ``file:line: what`` for a missing column, a ragged row, a feature cell
-            that is not a number, an empty target cell, or a table without rows.
+            that is missing or not a number, an empty target cell, or a table without rows.
     """
     file = Path(path)
     where = str(file)
@@ -155,7 +156,7 @@ def read_csv(path: str | Path, target: str, features: Sequence[str] = (),
         if len(row) != len(header):
             raise DtccError(f"{where}:{line}", f"has {len(row)} fields, the header has "
                             f"{len(header)}")
-        matrix.append(_features(row, cols, chosen, f"{where}:{line}"))
+        matrix.append(_features(row, cols, chosen, f"{where}:{line}", len(matrix) + 1))
         labels.append(_label(row[index[target]], target, problem, f"{where}:{line}"))
         if group_by:
             groups.append(row[index[group_by]].strip())
@@ -166,12 +167,17 @@ def read_csv(path: str | Path, target: str, features: Sequence[str] = (),
                  tuple(groups) if group_by else None)
 
 
-def _features(row: list[str], cols: list[int], names: list[str], where: str) -> list[float]:
+def _features(row: list[str], cols: list[int], names: list[str], where: str,
+              number: int) -> list[float]:
     values = []
     for col, name in zip(cols, names, strict=True):
         value = _number(row[col])
         if value is None:
             raise DtccError(where, f"column {name!r}: {row[col].strip()!r} is not a number")
+        if math.isnan(value):
+            raise DtccError(where, f"row {number}, column {name!r}: missing value "
+                            f"{row[col].strip()!r}; dtcc does not guess values (fill or "
+                            "drop the row)")
         values.append(value)
     return values
 

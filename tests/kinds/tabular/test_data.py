@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
@@ -20,13 +19,12 @@ def write(tmp_path: Path, text: str) -> Path:
 
 
 def test_reads_features_target_and_groups(tmp_path: Path) -> None:
-    path = write(tmp_path, "a,b,patient,y\n1,2.5,p1,yes\n\n-3,,p2,no\n4,nan,p1,yes\n")
+    path = write(tmp_path, "a,b,patient,y\n1,2.5,p1,yes\n\n-3,0,p2,no\n4,-1e3,p1,yes\n")
     table = read_csv(path, "y", group_by="patient")
     assert table.features == ("a", "b")
     assert table.labels == ("yes", "no", "yes")
     assert table.groups == ("p1", "p2", "p1")
-    assert table.x[0].tolist() == [1.0, 2.5]
-    assert math.isnan(table.x[1, 1]) and math.isnan(table.x[2, 1])
+    assert table.x.tolist() == [[1.0, 2.5], [-3.0, 0.0], [4.0, -1e3]]
 
 
 def test_features_in_the_given_order(tmp_path: Path) -> None:
@@ -42,6 +40,8 @@ def test_features_in_the_given_order(tmp_path: Path) -> None:
     ("a,y\n1,0\n", {"group_by": "g"}, r"t\.csv:1: no group_by column 'g'"),
     ("a,y\n1,0\n2\n", {}, r"t\.csv:3: has 1 fields, the header has 2"),
     ("a,y\n1,0\nabc,1\n", {}, r"t\.csv:3: column 'a': 'abc' is not a number"),
+    ("a,y\n1,0\n\n,1\n", {}, r"t\.csv:4: row 2, column 'a': missing value ''"),
+    ("a,b,y\n1,nan,0\n", {}, r"t\.csv:2: row 1, column 'b': missing value 'nan'"),
     ("a,y\n1,0\n2,\n", {}, r"t\.csv:3: target column 'y' is empty"),
     ("a,y\n", {}, r"t\.csv: no data rows"),
     ("a,y\n1,high\n", {"problem": "regression"}, r"t\.csv:2: target column 'y': 'high' is "),

@@ -113,8 +113,8 @@ def test_existing_run_is_not_clobbered(run: Path) -> None:
 def test_score_policy_reports_the_test_metrics(run: Path) -> None:
     policy = load(run / "simplified.policy.json")
     scores = score_policy(policy, EXAMPLES / "data" / "breast_cancer.csv")
-    assert set(scores) == {"accuracy", "balanced_accuracy", "rows", "unknown_labels"}
-    assert scores["rows"] == 569 and scores["unknown_labels"] == 0
+    assert set(scores) == {"accuracy", "balanced_accuracy", "rows"}
+    assert scores["rows"] == 569
     assert 0.5 < scores["accuracy"] <= 1.0 and 0.5 < scores["balanced_accuracy"] <= 1.0
 
 

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import json
+import math
 import re
 from pathlib import Path
 
 import typer
 
+from dtcc.errors import DtccError
 from dtcc.kinds.registry import review_policy
 from dtcc.review.verify import PATH_SECONDS, Verdict, verify
 from dtcc.validate import check_int, check_number
@@ -34,9 +36,9 @@ def _bounds(result: Verdict, names: list[str], text: str) -> str:
 
 def _note(text: str, where: str, result: Verdict, names: list[str]) -> str:
     if where == "never":
-        return (f"  the assumption {text!r} holds at no observation within the enforced "
-                f"bounds ({_bounds(result, names, text)})")
-    return (f"  the assumption {text!r} reaches outside the enforced bounds and holds at every "
+        return (f"  the assumption {text!r} holds at no observation within {result.bounds} "
+                f"({_bounds(result, names, text)})")
+    return (f"  the assumption {text!r} reaches outside {result.bounds} and holds at every "
             "observation within them: it restricts nothing")
 
 
@@ -44,11 +46,11 @@ def _verdict(result: Verdict, names: list[str]) -> str:
     if result.verdict == "vacuous":
         why = ("" if any(where == "never" for _, where in result.outside)
                else "; the assumptions contradict each other there")
-        return ("vacuous: no observation within the enforced bounds satisfies the "
+        return (f"vacuous: no observation within {result.bounds} satisfies the "
                 f"assumptions{why}, so the claim says nothing about the policy")
     if result.verdict == "holds":
         return (f"holds: proven on all {result.paths} paths for every observation within "
-                "the enforced bounds (exact rational LP, float rounding covered)")
+                f"{result.bounds} (exact rational LP, float rounding covered)")
     if result.verdict == "unknown":
         tried = result.tried or {}
         parts = ", ".join(f"{tried.get(key, 0)} {label}" for key, label in (
@@ -67,6 +69,26 @@ def _verdict(result: Verdict, names: list[str]) -> str:
             f"{k} ({v})" if v is not None else f"{k} (not run: no C compiler)"
             for k, v in result.confirmed.items()))
     return "\n".join(lines)
+
+
+def _bound(text: str) -> tuple[str, tuple[float, float]]:
+    """``NAME=LOW,HIGH`` as the name and its bounds (``inf`` allowed).
+
+    Raises:
+        DtccError: the text is not of that form, or a number is NaN.
+    """
+    name, sep, rest = text.partition("=")
+    parts = rest.split(",")
+    try:
+        if not sep or not name.strip() or len(parts) != 2:
+            raise ValueError
+        low, high = float(parts[0]), float(parts[1])
+    except ValueError:
+        raise DtccError("--bound", f"{text!r}: write NAME=LOW,HIGH, e.g. 'worst_area=0,5000'"
+                        ) from None
+    if math.isnan(low) or math.isnan(high):
+        raise DtccError("--bound", f"{text!r}: a bound is NaN")
+    return name.strip(), (low, high)
 
 
 def _why(result: Verdict) -> str:
@@ -95,14 +117,19 @@ def _verify(
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
     agent: str | None = typer.Option(None, "--agent", help="Team files: the agent whose "
                                      "tree to read (over the 34 stage features)."),
+    bound: list[str] = typer.Option([], "--bound", help="NAME=LOW,HIGH: prove within these "
+                                    "bounds of an input instead of the task's enforced ones "
+                                    "(a tabular policy's default: the training data's range); "
+                                    "repeat for several."),
 ) -> int:
     """Prove (0), refute with a confirmed counterexample (1), unknown (3), vacuous (4)."""
     check_int("--search", search, 0)
     check_int("--seed", seed, 0)
     check_number("--timeout", timeout, 0.0)
+    given = dict(_bound(text) for text in bound)
     policy = review_policy(policy_path, agent)
     result = verify(policy, assume, expect, search=search, seed=seed, scaled=scaled,
-                    timeout=timeout)
+                    timeout=timeout, bounds=given)
     if as_json:
         typer.echo(json.dumps(result.to_json(), allow_nan=False))
     else:

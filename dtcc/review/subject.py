@@ -11,7 +11,7 @@ observation space's, which gymnasium does not keep.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 
 from dtcc.emit import resolve
@@ -50,6 +50,8 @@ class Subject:
     program: Program
     raw_tree: Tree
     box: Box
+    bounds: str = "the enforced bounds"
+    """Where ``box`` comes from, in the words a verdict uses ("within ...")."""
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -76,21 +78,42 @@ class Subject:
                 return repr(output)
 
 
-def subject(policy: Policy, box: Sequence[tuple[float, float]] | None = None) -> Subject:
+def subject(policy: Policy, box: Sequence[tuple[float, float]] | None = None,
+            given: Mapping[str, tuple[float, float]] | None = None) -> Subject:
     """The review view of ``policy``; ``box`` defaults to the task's enforced bounds.
 
+    ``given`` replaces the bounds of the inputs it names (``dtcc verify --bound``).
+
     Raises:
-        DtccError: the policy cannot be resolved (a learned leaf without an action) or its
-            feature stage cannot be emitted.
+        DtccError: the policy cannot be resolved (a learned leaf without an action), its
+            feature stage cannot be emitted, or ``given`` names an unknown input or has
+            ``low > high``.
     """
     program = resolve(policy)
     derived = stage_code(program).derived
     raw = _substitute_tree(program.tree, derived)
+    words = "the given bounds"
     if box is None:
         box = _enforced(policy)
+        words = _WORDS.get(policy.program.task_kind, "the enforced bounds")
     if len(box) != len(program.inputs):
         raise DtccError("review", f"{len(box)} bounds for {len(program.inputs)} inputs")
-    return Subject(policy, program, raw, tuple((float(lo), float(hi)) for lo, hi in box))
+    found = [(float(lo), float(hi)) for lo, hi in box]
+    if given:
+        names = [spec.name for spec in program.inputs]
+        for name, (lo, hi) in given.items():
+            if name not in names:
+                raise DtccError("--bound", f"{name!r} is not an input ({', '.join(names)})")
+            if not float(lo) <= float(hi):
+                raise DtccError("--bound", f"{name}: low {lo!r} is above high {hi!r}")
+            found[names.index(name)] = (float(lo), float(hi))
+        words = f"the bounds given with --bound ({', '.join(given)}) and otherwise {words}"
+    return Subject(policy, program, raw, tuple(found), words)
+
+
+_WORDS = {"tabular": "the training data's range", "pettingzoo": "the stage's ranges",
+          "atari": "the stage's ranges"}
+"""How each kind's default bounds are named in a verdict."""
 
 
 def _enforced(policy: Policy) -> Box:
@@ -98,18 +121,22 @@ def _enforced(policy: Policy) -> Box:
 
     A team agent's inputs are the battlefield features (each in [0, 1]) and a pipeline's
     the kernels' coordinates (in [0, 91]): the stage guarantees those ranges, so proofs may
-    rely on them. A declared bound that is not finite stays open.
+    rely on them. A tabular policy declares each column's range over its training rows
+    (the min-max scaling reads it): proofs and counterexamples stay within the data seen,
+    and a verdict says so; a reviewer who needs wider bounds gives them (``--bound``). A
+    declared bound that is not finite stays open.
     """
     if policy.program.task_kind != "gymnasium":
-        return tuple((s.low, s.high) if policy.program.task_kind in _STAGED else
+        return tuple((s.low, s.high) if policy.program.task_kind in _DECLARED else
                      (-math.inf, math.inf) for s in policy.program.inputs)
     from dtcc.rl.scoring import policy_task
 
     return policy_task(policy, "dtcc review").enforced
 
 
-_STAGED = ("pettingzoo", "atari")
-"""Task kinds whose tree inputs are a feature stage's outputs, bounded by construction."""
+_DECLARED = ("pettingzoo", "atari", "tabular")
+"""Task kinds whose declared input bounds a proof may use: a feature stage's outputs,
+bounded by construction, and a table's training range."""
 
 
 def _substitute_tree(tree: Tree, derived: Sequence[Expr | None]) -> Tree:

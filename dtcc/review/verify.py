@@ -35,7 +35,7 @@ interpreter, the emitted Python and the emitted C give the same answer there
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import asdict, dataclass, field, replace
 from fractions import Fraction
 from typing import Any, Literal
@@ -76,6 +76,8 @@ class Verdict:
     box: Box = field(default=())
     timed_out: int = 0
     timeout: float | None = PATH_SECONDS
+    bounds: str = "the enforced bounds"
+    """Where ``box`` comes from: the task's enforced bounds, a table's training range, ..."""
     tried: dict[str, int] | None = None
     """Observations the search tried before "unknown": vertices, hyperplanes, samples."""
     outside: tuple[tuple[str, Literal["never", "always"]], ...] = ()
@@ -99,7 +101,8 @@ def _finite(value: float) -> float | None:
 def verify(policy: Policy, assume: Sequence[str], expect: str, *, search: int = 2000,
            seed: int = 0, confirm: bool = True,
            box: Sequence[tuple[float, float]] | None = None, scaled: bool = False,
-           timeout: float | None = PATH_SECONDS) -> Verdict:
+           timeout: float | None = PATH_SECONDS,
+           bounds: Mapping[str, tuple[float, float]] | None = None) -> Verdict:
     """Decide ``expect`` for every observation in the enforced box satisfying ``assume``.
 
     Args:
@@ -109,17 +112,19 @@ def verify(policy: Policy, assume: Sequence[str], expect: str, *, search: int = 
         search: random observations the fallback search may try on undecided paths.
         seed: seed of that search.
         confirm: also run the emitted Python and C on a counterexample.
-        box: bounds of the raw inputs to prove within (default: the task's enforced ones).
+        box: bounds of the raw inputs to prove within (default: the task's enforced ones,
+            a tabular policy's training range).
         scaled: the assumptions read the feature stage's outputs (min-max scaled inputs),
             not the raw observation.
         timeout: seconds the proof of one path may take (``None``: no limit); a path over
             it is undecided.
+        bounds: bounds of named raw inputs replacing those of ``box`` (``--bound``).
 
     Raises:
         DtccError: an assumption or the expectation does not parse for this policy.
         Disagreement: the deployed forms answer differently at a counterexample.
     """
-    view = subject(policy, box)
+    view = subject(policy, box, bounds)
     conditions = [parse_assumption(text, view.program) for text in assume]
     if scaled:
         derived = stage_code(view.program).derived
@@ -133,7 +138,8 @@ def verify(policy: Policy, assume: Sequence[str], expect: str, *, search: int = 
     leaves = list(paths(view.program.tree, view.raw_tree))
     regions: list[Box] = []
     if _empty(view.box, [(test, test.op) for test in conditions], timeout):
-        return Verdict("vacuous", len(leaves), box=view.box, timeout=timeout, outside=outside)
+        return Verdict("vacuous", len(leaves), box=view.box, bounds=view.bounds,
+                       timeout=timeout, outside=outside)
     undecided = timed_out = 0
     for leaf, steps in leaves:
         if expectation.holds(leaf):
@@ -152,7 +158,8 @@ def verify(policy: Policy, assume: Sequence[str], expect: str, *, search: int = 
         undecided += 1
         regions.append(_region(assumed, steps))
     if not undecided:
-        return Verdict("holds", len(leaves), box=view.box, timeout=timeout, outside=outside)
+        return Verdict("holds", len(leaves), box=view.box, bounds=view.bounds, timeout=timeout,
+                       outside=outside)
     tried = {"vertices": 0, "hyperplanes": 0, "samples": 0}
     rng = np.random.default_rng(seed)
     for kind, obs in _search(view, conditions, assumed, regions, rng, search):
@@ -161,8 +168,8 @@ def verify(policy: Policy, assume: Sequence[str], expect: str, *, search: int = 
             return _replace(_fails(view, obs, len(leaves), confirm, undecided,
                                    sum(tried.values()), timed_out, timeout), outside, tried)
     return Verdict("unknown", len(leaves), undecided=undecided, searched=sum(tried.values()),
-                   box=view.box, timed_out=timed_out, timeout=timeout, tried=tried,
-                   outside=outside)
+                   box=view.box, bounds=view.bounds, timed_out=timed_out, timeout=timeout,
+                   tried=tried, outside=outside)
 
 
 def _replace(verdict: Verdict, outside: tuple[tuple[str, Literal["never", "always"]], ...],
@@ -405,4 +412,4 @@ def _fails(view: Subject, obs: tuple[float, ...], n_paths: int, confirm: bool,
     leaf: Leaf = view.leaf(obs)
     checked = confirmed(view.policy, obs) if confirm else None
     return Verdict("fails", n_paths, obs, leaf.id, view.answer(leaf.output), checked,
-                   undecided, searched, view.box, timed_out, timeout)
+                   undecided, searched, view.box, timed_out, timeout, view.bounds)

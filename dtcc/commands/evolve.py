@@ -18,6 +18,7 @@ from rich.console import Console
 from dtcc.config import RunConfig
 from dtcc.errors import ConfigError
 from dtcc.kinds.registry import RunRequest, kind_for_config
+from dtcc.provenance import portable_command
 from dtcc.run import RunDir
 from dtcc.run.progress import ConsoleReporter
 from dtcc.run.scheduler import Scheduler, probe, use_scheduler
@@ -101,7 +102,7 @@ def _evolve(
     if config is None and resume and out is not None and grammar is None and env is None:
         config = _recorded_config(Path(out))
     run_request(RunRequest(config, out, seed, workers, generations, resume, force, quiet,
-                           scheduler, "dtcc " + shlex.join(sys.argv[1:]), grammar, env,
+                           scheduler, portable_command(sys.argv[1:]), grammar, env,
                            population))
 
 

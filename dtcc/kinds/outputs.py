@@ -28,6 +28,7 @@ from dtcc.metrics import complexity
 from dtcc.passes.simplify import Simplified, simplify
 from dtcc.plots import actions_plot, fitness_plot
 from dtcc.policy import LeafStats, Policy
+from dtcc.provenance import portable_command, portable_path
 from dtcc.resources import grammar_path
 from dtcc.rl import TestResult, greedy, resolve_leaves
 from dtcc.rl.scoring import test_policy
@@ -82,10 +83,12 @@ def _metrics(best: Best, tree: Any, test: TestResult | None) -> dict[str, Any]:
 
 
 def grammar_label(path: str | None) -> str:
-    """How provenance names a grammar: a shipped one by its file name, others by path.
+    """How provenance names a grammar: a shipped one by its file name, others portably.
 
     Shipped grammars live wherever dtcc is installed, so their absolute path says nothing
-    to a reviewer on another machine; the sha256 beside it pins the exact text.
+    to a reviewer on another machine; another grammar is named relative to the current
+    directory when beneath it, else by its file name (``dtcc.provenance.portable_path``):
+    never by an absolute path of the writer's machine. The sha256 beside it pins the text.
     """
     if path is None:
         return "<string>"
@@ -93,14 +96,14 @@ def grammar_label(path: str | None) -> str:
     # MultiplexedPath, whose str() is not a path at all.
     file = Path(path).resolve()
     shipped = grammar_path(file.name)
-    return file.name if shipped.is_file() and shipped.resolve() == file else str(path)
+    return file.name if shipped.is_file() and shipped.resolve() == file else portable_path(path)
 
 
 def _provenance(config: RunConfig, grammar: Grammar, best: Best, command: str) -> dict[str, Any]:
     return {"dtcc_version": __version__, "grammar": grammar_label(grammar.path),
             "grammar_sha256": grammar.sha256, "phenotype": best.phenotype,
             "genotype": best.genotype, "seed": config.run.seed, "generation": best.generation,
-            "passes": [], "command": command or " ".join(sys.argv)}
+            "passes": [], "command": command or portable_command(sys.argv[1:])}
 
 
 def _actions_figure(run_dir: RunDir, task: TaskSpec, title: str) -> None:

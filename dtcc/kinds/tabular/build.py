@@ -28,6 +28,7 @@ from dtcc.kinds.tabular.objectives import Data
 from dtcc.kinds.tabular.vector import leaf_ids, predict, program_leaf_ids
 from dtcc.metrics import summary
 from dtcc.policy import LeafStats, Policy
+from dtcc.provenance import portable_command
 from dtcc.tasks.tabular import Problem, TabularTask
 
 __all__ = ["leaf_table", "make_policy", "score_policy", "table_metrics"]
@@ -95,7 +96,8 @@ def make_policy(task: TabularTask, tree: Tree, grammar: Grammar, *, train: tuple
         provenance={"dtcc_version": __version__, "grammar": Path(str(grammar.path)).name,
                     "grammar_sha256": grammar.sha256, "phenotype": phenotype,
                     "genotype": genotype, "seed": seed, "generation": generation,
-                    "passes": passes, "command": command or " ".join(sys.argv)})
+                    "passes": passes,
+                    "command": command or portable_command(sys.argv[1:])})
 
 
 def score_policy(policy: Policy, data: str | Path, target: str | None = None) -> dict[str, Any]:

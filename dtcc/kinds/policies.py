@@ -221,7 +221,8 @@ def simplify_policy(artifact: Artifact, request: SimplifyRequest) -> None:
     result = simplify(policy, task, request.episodes, request.seed, request.proof_only)
     final, lines = result.policy, list[str]()
     if request.rounded:
-        final, lines = round_policy(final, task, request.episodes, request.seed)
+        final, lines = round_policy(final, task, request.episodes, request.seed,
+                                    request.round_mode)
     final.save(request.out)
     console = Console()
     console.print(simplify_report(result))

@@ -154,6 +154,8 @@ class SimplifyRequest:
     rounded: bool = False
     force: bool = False
     """Replace an existing ``out`` (never the input): the command checked it before the work."""
+    round_mode: str = "empirical"
+    """With ``rounded``: ``empirical`` (the test episodes' states) or ``proven`` (the bounds)."""
 
 
 @dataclass(frozen=True)

@@ -7,6 +7,16 @@ state of the test episodes that reaches it. Outcomes unchanged on every visited 
 every decision is unchanged there, so the test episodes replay step for step and the test
 score cannot drop; ``dtcc simplify`` re-runs the test anyway and reports both scores. The
 guarantee is empirical (the visited states), like the ``visits`` pass, not a proof.
+
+``--round proven`` (:func:`round_proven`) is the proven mode: a constant is replaced only
+when no state within the bounds that reaches its node lies between the old and the new
+constant, i.e. the test's outcome under the new constant equals the old one for every such
+state. That is decided by the same exact LP as ``deadcode``: the path's rows, the old test
+as it was taken and the new one as not (and the other way round) must be infeasible over
+the bounds, the float tests widened by their rounding as there. The rounded tree decides
+as the original on every observation in the bounds; a reached node's test whose threshold
+splits the states reaching it keeps its constant, so this mode rounds far fewer constants
+(mostly where the path leaves slack). The report counts both modes.
 """
 
 from __future__ import annotations
@@ -22,6 +32,9 @@ from dtcc.ir.interpret import test as holds_at
 from dtcc.ir.nodes import BinOp, Call, Compare, Const, Expr, Leaf, Neg, Split, Tree
 from dtcc.ir.text import compare_to_text
 from dtcc.ir.walk import splits
+from dtcc.passes.deadcode import NEGATION, feasible, learn, tighten
+from dtcc.passes.exact_lp import Deadline, Timeout
+from dtcc.passes.linear import Constraint
 from dtcc.policy import Policy
 from dtcc.rl.episodes import episode_seeds
 from dtcc.rl.scoring import TEST_SPAWN_KEY, test_policy
@@ -107,6 +120,64 @@ def round_constants(tree: Tree, states: Sequence[State]) -> Rounding:
     return Rounding(_rebuild(tree, iter(tests)), tuple(changes), saved)
 
 
+def round_proven(tree: Tree, bounds: Sequence[tuple[float, float]],
+                 timeout: float | None = 2.0) -> Rounding:
+    """Round each constant only within the slack its node's path leaves (see the module doc).
+
+    Args:
+        tree: the (resolved) tree over its inputs.
+        bounds: sound bounds of those inputs (``proof_bounds``: the enforced ones).
+        timeout: seconds one candidate's proof may take; past it the constant is kept.
+    """
+    box = tuple((float(lo), float(hi)) for lo, hi in bounds)
+    changes: list[Change] = []
+    saved = 0
+    tests: list[Compare] = []
+    stack: list[tuple[Tree, tuple[Constraint, ...], tuple[tuple[float, float], ...]]] = [
+        (tree, (), box)]
+    while stack:  # pre-order, as ``splits`` and ``_rebuild`` walk
+        node, path, region = stack.pop()
+        if not isinstance(node, Split):
+            continue
+        test = current = node.test
+        for position, value in enumerate(_constants(test)):
+            for digits in range(1, significant(value)):
+                candidate = float(f"{value:.{digits}g}")
+                trial = _replace(current, position, candidate)
+                if _same(current, trial, path, region, timeout):
+                    changes.append(Change(compare_to_text(test), value, candidate))
+                    saved += significant(value) - significant(candidate)
+                    current = trial
+                    break
+        tests.append(current)
+        then_box = tighten(region, test, test.op)
+        other_box = tighten(region, test, NEGATION[test.op])
+        stack.append((node.other, path + learn(test, NEGATION[test.op], other_box), other_box))
+        stack.append((node.then, path + learn(test, test.op, then_box), then_box))
+    return Rounding(_rebuild(tree, iter(tests)), tuple(changes), saved)
+
+
+def _same(old: Compare, new: Compare, path: tuple[Constraint, ...],
+          region: tuple[tuple[float, float], ...], timeout: float | None) -> bool:
+    """Proven: every state in ``region`` on ``path`` gets the same outcome from both tests."""
+    if any(lo > hi for lo, hi in region):
+        return True  # the node is unreachable: nothing reaches it to differ
+    deadline = Deadline(timeout)
+    try:
+        for first, second in ((old.op, NEGATION[new.op]), (NEGATION[old.op], new.op)):
+            if first in ("!=",) or second in ("!=",):
+                return False  # learn() says nothing about a disjunction: not provable here
+            narrowed = tighten(tighten(region, old, first), new, second)
+            if any(lo > hi for lo, hi in narrowed):
+                continue
+            rows = [*path, *learn(old, first, narrowed), *learn(new, second, narrowed)]
+            if feasible(rows, narrowed, deadline):
+                return False
+    except Timeout:
+        return False
+    return True
+
+
 def _reaching(tree: Tree, states: Sequence[State]) -> list[list[State]]:
     """Per split (pre-order), the states whose path passes through it."""
     order = {id(split): i for i, split in enumerate(splits(tree))}
@@ -174,27 +245,46 @@ def _rebuild(tree: Tree, tests: object) -> Tree:
             raise TypeError(f"not a tree node: {type(tree).__name__}")
 
 
-def round_policy(policy: Policy, task: TaskSpec, episodes: int,
-                 seed: int) -> tuple[Policy, list[str]]:
+def round_policy(policy: Policy, task: TaskSpec, episodes: int, seed: int,
+                 mode: str = "empirical") -> tuple[Policy, list[str]]:
     """``policy`` with its constants rounded, recorded in its provenance; and a report.
 
+    ``mode`` is ``"empirical"`` (keep the decisions on the test episodes' states) or
+    ``"proven"`` (:func:`round_proven` within the task's enforced bounds); both are
+    computed and the report gives how many constants each rounds.
+
     Raises:
+        ValueError: an unknown mode.
         AssertionError: the rounded policy scores lower on the same test episodes (a dtcc
             bug: unchanged decisions replay the episodes exactly).
     """
+    from dtcc.passes.simplify import proof_bounds
+
+    if mode not in ("empirical", "proven"):
+        raise ValueError(f"unknown rounding mode {mode!r}")
     resolved = replace(policy, program=resolve(policy))
     before = test_policy(resolved, task, episodes, seed)
-    done = round_constants(resolved.program.tree, visited_states(resolved, task, episodes,
-                                                                 seed))
+    empirical = round_constants(resolved.program.tree, visited_states(resolved, task, episodes,
+                                                                      seed))
+    proven = round_proven(resolved.program.tree, proof_bounds(resolved, task))
+    done = proven if mode == "proven" else empirical
     program = replace(resolved.program, tree=done.tree)
-    passes = [*(policy.provenance.get("passes") or []), f"round({episodes} episodes, seed {seed})"]
+    step = (f"round(proven, within {task.id}'s enforced bounds)" if mode == "proven"
+            else f"round({episodes} episodes, seed {seed})")
+    passes = [*(policy.provenance.get("passes") or []), step]
     rounded = resolved.with_tree(program, passes=passes)
     record = [{"where": c.where, "from": c.before, "to": c.after} for c in done.changes]
     rounded = replace(rounded, provenance={**rounded.provenance, "rounded": record})
     after = test_policy(rounded, task, episodes, seed)
     if after.mean < before.mean:
         raise AssertionError("rounding lowered the test score (a dtcc bug)")
-    lines = [f"rounded {len(done.changes)} constants, {done.digits_saved} significant digits "
-             f"saved; test mean {before.mean:.4g} before, {after.mean:.4g} after"]
+    how = ("proven: no state within the enforced bounds that reaches the node lies between "
+           "the old and the new constant" if mode == "proven" else
+           "empirical: every decision kept on the test episodes' states, not a proof")
+    other, count = (("empirical", len(empirical.changes)) if mode == "proven"
+                    else ("proven", len(proven.changes)))
+    lines = [f"rounded {len(done.changes)} constants ({how}), {done.digits_saved} significant "
+             f"digits saved; test mean {before.mean:.4g} before, {after.mean:.4g} after",
+             f"  the {other} mode rounds {count} constants of this policy"]
     lines += [f"  {c.where}: {c.before!r} -> {c.after!r}" for c in done.changes]
     return rounded, lines

@@ -3,7 +3,8 @@
 Same conventions as ``dtcc.config`` (whose table-to-dataclass helpers it reuses): unknown
 keys and wrong types fail with the key's dotted path, and the resolved configuration is
 written back into the run directory. Sections: ``[task]``, ``[grammar]``, ``[ge]`` (the GE
-operators of chapter 3, ``GEParams``), ``[iql]``, ``[team]``, ``[test]``, ``[run]``.
+operators of chapter 3, ``GEParams``), ``[iql]``, ``[team]``, ``[fitness]`` (the backend),
+``[test]``, ``[run]``.
 """
 
 from __future__ import annotations
@@ -25,10 +26,14 @@ from dtcc.config import fingerprint as config_fingerprint
 from dtcc.errors import ConfigError
 from dtcc.ge import GEParams
 from dtcc.kinds.team.iql import IQLParams
-from dtcc.validate import check_int
+from dtcc.validate import check_choice, check_int
 
-__all__ = ["TABLE_6_3", "TaskSettings", "TeamConfig", "TeamSettings", "TestSettings", "dump_toml",
-           "fingerprint", "from_dict", "is_team_config", "load_team_config"]
+__all__ = ["BACKENDS", "TABLE_6_3", "FitnessSettings", "TaskSettings", "TeamConfig",
+           "TeamSettings", "TestSettings", "dump_toml", "fingerprint", "from_dict",
+           "is_team_config", "load_team_config"]
+
+BACKENDS: Final = ("auto", "native", "pettingzoo")
+"""Where a team's episodes run (``[fitness] backend``)."""
 
 
 @dataclass(frozen=True)
@@ -62,6 +67,19 @@ class TeamSettings:
 
 
 @dataclass(frozen=True)
+class FitnessSettings:
+    """Where the episodes of the evaluations and of the test are played."""
+
+    backend: Literal["auto", "native", "pettingzoo"] = "auto"
+    """The native Battlefield engine in numba ("native"), PettingZoo's magent2 environment,
+    or "auto" (native where the task has the engine and numba is installed). Both give the
+    same numbers; only speed differs."""
+
+    def __post_init__(self) -> None:
+        check_choice("fitness.backend", self.backend, BACKENDS)
+
+
+@dataclass(frozen=True)
 class TestSettings:
     """The post-hoc test of the final team (Tables 6.5–6.6)."""
 
@@ -84,13 +102,16 @@ class TeamConfig:
     ge: GEParams = field(default_factory=lambda: GEParams(**TABLE_6_3))
     iql: IQLParams = field(default_factory=IQLParams)
     team: TeamSettings = field(default_factory=TeamSettings)
+    fitness: FitnessSettings = field(default_factory=FitnessSettings)
     test: TestSettings = field(default_factory=TestSettings)
     run: RunSettings = field(default_factory=RunSettings)
     base_dir: str = "."
     """Directory relative paths in the config resolve against (not written to TOML)."""
 
 
-_SECTIONS = ("task", "grammar", "ge", "iql", "team", "test", "run")
+_SECTIONS = ("task", "grammar", "ge", "iql", "team", "fitness", "test", "run")
+_IDENTITY = tuple(name for name in _SECTIONS if name != "fitness")
+"""The sections of a run's identity: the backend changes speed, not numbers."""
 TABLE_6_3: Final[dict[str, Any]] = {"n_p": 60, "genotype_length": 500, "codon_max": 10_000,
                                     "p_x": 0.4, "p_m": 0.8, "p_c": 0.05, "tournament": 3}
 """GE defaults of a team run (Table 6.3 and specs/battlefield.md); ``[ge]`` overrides them."""
@@ -128,5 +149,9 @@ def dump_toml(config: TeamConfig) -> str:
 
 
 def fingerprint(config: TeamConfig) -> str:
-    """The identity a checkpoint records (``dtcc.config.fingerprint``)."""
-    return config_fingerprint(config, dump_toml)
+    """The identity a checkpoint records (``dtcc.config.fingerprint``), without ``[fitness]``.
+
+    A run resumes on either backend, and runs from before the table had one keep theirs.
+    """
+    return config_fingerprint(config, lambda c: dump_sections(
+        {name: getattr(c, name) for name in _IDENTITY}))

@@ -75,7 +75,7 @@ def finish_team(config: TeamConfig, run_dir: RunDir, bests: Sequence[AgentBest |
     """Build, test and write the final team and the figure; the tested team."""
     team = build_team(config, bests, command)
     metrics, visits = test_team(team, config.test.episodes, config.run.seed,
-                                config.test.max_cycles)
+                                config.test.max_cycles, config.fitness.backend)
     team = with_coverage(team, visits)
     team = Team(team.task, team.agents, metrics, team.provenance)
     team.save(run_dir.file("best.team.json"))

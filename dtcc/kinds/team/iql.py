@@ -79,6 +79,12 @@ class Learner:
         row = self.q[leaf]
         return row.index(max(row))
 
+    def tally(self, counts: list[int]) -> None:
+        """Greedy decisions per leaf made for this learner elsewhere (a native kernel).
+
+        A plain learner keeps no count; one that counts its ``greedy`` calls adds these.
+        """
+
     def update(self, leaf: int, action: int, reward: float, next_leaf: int | None) -> None:
         """``Q += (r + γ max Q(next) − Q) / v``; no next leaf (the agent died): reward alone."""
         counts = self.visits[leaf]

@@ -11,6 +11,8 @@ mean of the agents' 70th percentiles.
 
 Randomness, under ``SeedSequence(seed)``: ``(0, k, g)`` GE of population ``k`` in generation
 ``g``, ``(1, g, i)`` the episodes of team ``i``, ``(2,)`` the final test, ``(4, g)`` adoption.
+Episodes run on ``[fitness] backend`` (PettingZoo's environment or the native engine):
+the same numbers either way.
 The checkpoint holds every population's state and the bests, so a resumed run ends
 identical to an uninterrupted one, with any number of workers.
 """
@@ -31,7 +33,7 @@ from dtcc.grammar import Grammar, load
 from dtcc.kinds.episodic import Mapped, Mapper
 from dtcc.kinds.team.best import AgentBest, read_bests
 from dtcc.kinds.team.config import TeamConfig, dump_toml, fingerprint
-from dtcc.kinds.team.evaluate import INVALID, TeamJob, TeamResult, factory
+from dtcc.kinds.team.evaluate import INVALID, TeamJob, TeamResult, factory, resolve_backend
 from dtcc.kinds.workspace import resolve_grammar
 from dtcc.run import Reporter, RunDir, RunOutcome, Saved, map_jobs
 from dtcc.run.plan import Plan, run_plan
@@ -179,5 +181,6 @@ def evolve_team(config: TeamConfig, run_dir: RunDir, *, resume: bool = False,
     seats, where = len(task.team), str(run_dir.checkpoint)
     plan = Plan(KIND, dump_toml(config), fingerprint(config), config.run.generations,
                 config.run.workers, lambda saved: _restore(config, seats, mapper, saved, where),
-                factory, (config.task.env, config.task.max_cycles, config.iql))
+                factory, (config.task.env, config.task.max_cycles, config.iql,
+                          resolve_backend(config.fitness.backend, task)))
     return run_plan(plan, run_dir, resume=resume, force=force, reporter=reporter, clock=clock)

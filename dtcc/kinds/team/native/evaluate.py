@@ -5,7 +5,9 @@ from each episode's numpy Generator in ``run_episode``'s order, the leaf tables 
 the same ``Learner.create`` draws, and ``dtcc.kinds.team.native.kernel.team_episodes``
 plays all the episodes (``tests/kinds/team/test_native_backend.py`` asserts equality with
 the PettingZoo path). Only Battlefield with the thesis' environment arguments has a native
-engine; members built elsewhere (without their IR tree) fall back to the PettingZoo path.
+engine. A member needs its IR tree (``member`` keeps it); one built without it falls back to
+the PettingZoo path. Greedy play counts each leaf's decisions and hands them to the
+learner's ``tally`` (the test's coverage).
 """
 
 from __future__ import annotations
@@ -20,23 +22,17 @@ from numpy.typing import NDArray
 from dtcc.ir.nodes import Tree
 from dtcc.ir.treecache import TreeCache
 from dtcc.kinds.team.episode import EpisodeResult, Member
-from dtcc.kinds.team.evaluate import TeamEvaluator
+from dtcc.kinds.team.evaluate import TeamEvaluator, native_supported
 from dtcc.kinds.team.iql import IQLParams, Learner
 from dtcc.kinds.team.native.engine import Engine
 from dtcc.kinds.team.native.kernel import team_episodes
 from dtcc.kinds.team.native.rules import Rules
 from dtcc.kinds.team.tree import FlatTree
 from dtcc.rl.native.lower import lower
-from dtcc.tasks.battlefield import BATTLEFIELD_ENV, MultiAgentTask, get_task
+from dtcc.tasks.battlefield import get_task
 from dtcc.tasks.battlefield_features import BIN
 
 __all__ = ["NativeMember", "NativeTeamEvaluator", "native_supported"]
-
-
-def native_supported(task: MultiAgentTask) -> bool:
-    """True for Battlefield with the thesis' arguments (the game the engine plays)."""
-    return (task.id == "battlefield" and task.features == "battlefield"
-            and dict(task.env) == dict(BATTLEFIELD_ENV))
 
 
 @dataclass(slots=True)
@@ -80,13 +76,9 @@ class NativeTeamEvaluator(TeamEvaluator):
         if self._env is not None:
             self._env.close()
 
-    def _member(self, text: str | None, rng: np.random.Generator) -> Member:
-        tree = None if text is None else self.tree(text)
-        if tree is None:
-            return NativeMember(None, None)
-        flat = FlatTree(tree)
-        learner = Learner.create(flat.n_leaves, self.task.n_actions, self.params, rng)
-        return NativeMember(flat, learner, tree)
+    def member(self, tree: Tree, learner: Learner) -> Member:
+        """A member that keeps its IR tree for the kernel."""
+        return NativeMember(FlatTree(tree), learner, tree)
 
     def play(self, team: Sequence[Member], seeds: np.random.SeedSequence, episodes: int,
              learn: bool) -> list[EpisodeResult]:
@@ -113,6 +105,7 @@ class NativeTeamEvaluator(TeamEvaluator):
     def _play(self, team: Sequence[Member], draws: _Draws, learn: bool) -> list[EpisodeResult]:
         trees = _pack([m.ir if isinstance(m, NativeMember) else None for m in team])
         q, visits, eps = _tables(team, self.task.n_actions)
+        seen = np.zeros(q.shape[:2], np.int64)
         n = len(draws.seeds)
         returns = np.zeros((n, len(team)))
         kills, steps, work = (np.zeros(n, np.int64) for _ in range(3))
@@ -122,12 +115,16 @@ class NativeTeamEvaluator(TeamEvaluator):
             s["cell"], s["start_cell"], s["ag"], s["hp"], s["reward"], s["misc"], s["start"],
             s["numbers"], s["moves"], s["attacks"], s["order"], s["acts"], s["mask"],
             s["maps"], s["counts"], s["sums"], s["occ"], *trees, q, visits, eps,
-            np.array([p.discount, p.epsilon_decay, p.epsilon_min]), draws.seeds,
+            np.array([p.discount, p.epsilon_decay, p.epsilon_min]), seen, draws.seeds,
             draws.explore, draws.wander, draws.foes, learn,
             int(self.engine.rules.wrapper_first_step), self.task.max_cycles,
             self.engine.layout.group_size(0), BIN, returns, kills, completed, steps, work)
         if learn:
             _write_back(team, q, visits, eps)
+        else:
+            for k, m in enumerate(team):
+                if m.learner is not None:
+                    m.learner.tally(seen[k, :len(m.learner.q)].tolist())
         return [EpisodeResult(tuple(returns[e].tolist()), int(kills[e]), bool(completed[e]),
                               int(steps[e]), int(work[e])) for e in range(n)]
 

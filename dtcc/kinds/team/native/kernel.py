@@ -75,14 +75,15 @@ def team_episodes(s_cell: Any, s_start_cell: Any, s_ag: Any, s_hp: Any, s_reward
                   s_order: Any, s_acts: Any, s_mask: Any, s_maps: Any, s_counts: Any,
                   s_sums: Any, s_occ: Any, roots: Any, spans: Any, nodes: Any, values: Any,
                   code: Any, consts: Any, stack: Any, treed: Any, q: Any, visits: Any,
-                  eps: Any, iql: Any, seeds: Any, explore: Any, wander: Any, foes: Any,
-                  learn: bool, quirk: int, max_cycles: int, team_base: int, width: float,
+                  eps: Any, iql: Any, seen: Any, seeds: Any, explore: Any, wander: Any,
+                  foes: Any, learn: bool, quirk: int, max_cycles: int, team_base: int, width: float,
                   returns: Any, kills: Any, completed: Any, steps: Any,
                   agent_steps: Any) -> None:
     """Play ``len(seeds)`` episodes; per-episode figures into the last five arrays.
 
     ``iql`` is (discount, ε decay, ε floor); ``q``, ``visits``, ``eps`` are the team's leaf
-    tables ``[agent, leaf, action]``, updated in place when ``learn``.
+    tables ``[agent, leaf, action]``, updated in place when ``learn``; ``seen[agent, leaf]``
+    counts the greedy decisions when not (``Learner.greedy``'s calls).
     """
     n_team, n_foe = treed.shape[0], team_base
     x = np.zeros(34)
@@ -128,6 +129,7 @@ def team_episodes(s_cell: Any, s_start_cell: Any, s_ag: Any, s_hp: Any, s_reward
                     act = wander[e, t, i]
                 elif not learn:
                     act = _greedy(q, i, leaf)
+                    seen[i, leaf] += 1
                 else:
                     if pend_leaf[i] >= 0:
                         _update(q, visits, i, pend_leaf[i], pend_act[i], pend_rew[i], leaf,

@@ -4,8 +4,9 @@ Every agent takes its leaves' recorded actions (learning off), the opponents act
 random, and the figures are Table 6.5's: team kills per episode and the agents' mean
 return per episode (mean, std, best, worst) and the share of episodes in which the whole
 opposing team died. The random baseline plays the same seeds with a random team. Both run
-on either backend (``auto``: the native engine where it plays the task), with the same figures. Test
-episodes descend from ``SeedSequence(seed, spawn_key=(2,))``, disjoint from training.
+on either backend (``auto``: the native engine where it plays the task), with the same
+figures. Test episodes descend from ``SeedSequence(seed, spawn_key=(2,))``, disjoint from
+training.
 """
 
 from __future__ import annotations

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 import tomllib
 import types
 import typing
@@ -32,15 +33,18 @@ __all__ = [
     "CoevoParams",
     "FitnessConfig",
     "GrammarConfig",
+    "MAX_WORKERS_PER_CORE",
     "RunConfig",
     "RunSettings",
     "TaskConfig",
     "TestConfig",
+    "check_workers",
     "dump_toml",
     "from_dict",
     "load",
     "read_toml",
     "task_kind",
+    "usable_cores",
 ]
 
 
@@ -114,6 +118,11 @@ class TestConfig:
         check_number("test.noise", self.noise, low=0.0)
 
 
+MAX_WORKERS_PER_CORE: Final = 4
+"""``[run] workers`` may be at most this many times the cores this process may use: more
+processes than that only queue for the same cores (and each holds its own environments)."""
+
+
 @dataclass(frozen=True)
 class RunSettings:
     """Seed, parallelism and output of a run."""
@@ -139,6 +148,26 @@ class RunSettings:
                 and "://" not in self.scheduler:
             raise ConfigError("run.scheduler", f'expected "local" or an address such as '
                               f'"tcp://HOST:8786", got {self.scheduler!r}')
+        if self.scheduler is None or self.scheduler == "local":  # processes on this machine
+            check_workers(self.workers)
+
+
+def usable_cores() -> int:
+    """The cores this process may run on (its affinity mask where the OS has one)."""
+    if hasattr(os, "sched_getaffinity"):
+        return max(len(os.sched_getaffinity(0)), 1)
+    return os.cpu_count() or 1
+
+
+def check_workers(workers: int, where: str = "run.workers") -> int:
+    """``workers`` local processes, at most :data:`MAX_WORKERS_PER_CORE` per usable core."""
+    cores = usable_cores()
+    limit = MAX_WORKERS_PER_CORE * cores
+    if workers > limit:
+        raise ConfigError(where, f"{workers} worker processes is more than the limit of "
+                          f"{limit} ({MAX_WORKERS_PER_CORE} per core, {cores} cores here); "
+                          "more would only queue for the same cores")
+    return workers
 
 
 @dataclass(frozen=True)

@@ -13,10 +13,15 @@ from collections.abc import Collection
 
 from dtcc.errors import ConfigError, DtccError
 
-__all__ = ["check_choice", "check_int", "check_number", "check_probability"]
+__all__ = ["MAX_CODONS", "check_choice", "check_codons", "check_int", "check_number",
+           "check_probability"]
 
 _MAX_INT = 2**62
 """No setting needs a larger integer; anything bigger is a typo or an attack on memory."""
+
+MAX_CODONS = 2**26
+"""Codons in one population (``n_p × genotype_length``): 64 Mi, 512 MiB as int64, about a
+thousand times the thesis' largest setting; the search holds a few such arrays at once."""
 
 
 def check_int(where: str, value: object, low: int | None = None, high: int | None = None,
@@ -80,3 +85,14 @@ def _short(value: int | float) -> str:
             return f"an integer of {len(str(abs(value)))} digits"
         return f"an integer of about {int(value.bit_length() * 0.30103) + 1} digits"
     return repr(value)
+
+
+def check_codons(section: str, n_p: int, genotype_length: int,
+                 error: type[DtccError] = ConfigError) -> None:
+    """One line when a population of ``n_p`` genotypes would exceed :data:`MAX_CODONS`."""
+    total = n_p * genotype_length
+    if total > MAX_CODONS:
+        raise error(f"{section}.n_p, {section}.genotype_length",
+                    f"{_short(n_p)} genotypes of {_short(genotype_length)} codons is "
+                    f"{total:.3g} codons ({8 * total / 2**30:.3g} GiB); the limit is "
+                    f"{MAX_CODONS} codons per population (512 MiB)")

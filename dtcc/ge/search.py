@@ -35,7 +35,7 @@ from numpy.typing import NDArray
 from dtcc.errors import ConfigError
 from dtcc.ge.genotype import Genotype, Population, as_population, random_population
 from dtcc.ge.operators import CROSSOVER, MUTATION, REPLACEMENT, SELECTION, elite_mask, resolve
-from dtcc.validate import check_int, check_probability
+from dtcc.validate import check_codons, check_int, check_probability
 
 __all__ = ["STATE_FORMAT", "GEParams", "GrammaticalEvolution"]
 
@@ -89,6 +89,7 @@ class GEParams:
         """Reject out-of-range values and unknown operator names with a ``ConfigError``."""
         check_int("ge.n_p", self.n_p, low=2)
         check_int("ge.genotype_length", self.genotype_length, low=1)
+        check_codons("ge", self.n_p, self.genotype_length)
         check_int("ge.codon_max", self.codon_max, low=2, high=2**62)
         for name in ("p_x", "p_m", "p_c"):
             check_probability(f"ge.{name}", getattr(self, name))

@@ -18,6 +18,7 @@ from typing import Any, Generic, Protocol, TypeVar
 from dtcc.run.executor import make_executor
 from dtcc.run.loop import Generations, Reporter, RunOutcome, drive
 from dtcc.run.rundir import Legacy, RunDir, Saved
+from dtcc.run.scheduler import current_scheduler
 
 __all__ = ["BestKeeping", "Plan", "run_plan"]
 
@@ -70,6 +71,8 @@ def run_plan(plan: Plan[G], run_dir: RunDir, *, resume: bool, force: bool,
             plan.prepare(reporter or Reporter())
         steps = plan.build(saved)
         rows = list(saved.rows) if saved else []
+        if plan.workers > 1 and current_scheduler() is None:  # forking takes a while
+            (reporter or Reporter()).note(f"starting {plan.workers} worker processes")
         finished = drive(steps, run_dir, rows, plan.generations + 1,
                          lambda: make_executor(plan.workers, plan.evaluator,
                                                plan.evaluator_args), reporter, clock)

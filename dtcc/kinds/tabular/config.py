@@ -19,7 +19,7 @@ from dtcc.config import RunSettings, build_section, dump_sections, read_toml, se
 from dtcc.errors import ConfigError
 from dtcc.kinds.tabular.objectives import Objective
 from dtcc.tasks.tabular import Problem
-from dtcc.validate import check_int, check_probability
+from dtcc.validate import check_codons, check_int, check_probability
 
 __all__ = ["FitnessSettings", "GrammarSettings", "RunSettings", "SearchSettings",
            "TabularConfig", "TaskSettings", "dump_toml", "from_dict", "load_tabular_config"]
@@ -100,6 +100,7 @@ class SearchSettings:
     def __post_init__(self) -> None:
         for name, low in (("n_p", 4), ("genotype_length", 1), ("codon_max", 2)):
             check_int(f"search.{name}", getattr(self, name), low)
+        check_codons("search", self.n_p, self.genotype_length)
         if self.n_p % 2:
             raise ConfigError("search.n_p", f"must be even (parents mate in pairs), got {self.n_p}")
         for name in ("p_x", "p_m", "p_c"):

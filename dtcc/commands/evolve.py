@@ -22,6 +22,7 @@ from dtcc.provenance import portable_command
 from dtcc.run import RunDir
 from dtcc.run.progress import ConsoleReporter
 from dtcc.run.scheduler import Scheduler, probe, use_scheduler
+from dtcc.tasks.imports import allow_imports
 
 __all__ = ["INTERRUPTED", "register", "resume_command", "run_request"]
 
@@ -92,6 +93,9 @@ def _evolve(
     scheduler: str | None = typer.Option(
         None, "--scheduler", help="Evaluate on Dask: tcp://HOST:PORT of a scheduler, or "
         "'local' for a LocalCluster of --workers processes (default: [run] scheduler)."),
+    allow_import: list[str] = typer.Option([], "--allow-import", metavar="MODULE", help=
+        "Let [task] env = 'MODULE:...' import MODULE and run its code (repeatable); without "
+        "it only registered environment ids are taken."),
 ) -> None:
     """Evolve a policy: a decision tree (GE + Q-learning leaves), a team or a pipeline.
 
@@ -99,6 +103,7 @@ def _evolve(
     a gymnasium run, with co-evolved action sets when the task's actions are continuous.
     With --resume and --out but no CONFIG, the run continues from DIR/config.toml.
     """
+    allow_imports(allow_import)
     if config is None and resume and out is not None and grammar is None and env is None:
         config = _recorded_config(Path(out))
     run_request(RunRequest(config, out, seed, workers, generations, resume, force, quiet,

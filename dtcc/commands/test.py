@@ -11,6 +11,7 @@ from pathlib import Path
 import typer
 
 from dtcc.kinds.registry import TestRequest, kind_for_artifact
+from dtcc.tasks.imports import allow_imports
 
 __all__ = ["register"]
 
@@ -48,12 +49,15 @@ def _test(
                                          "each episode at N steps (default: full episodes)."),
     force: bool = typer.Option(False, "--force", help="Replace the PNG if it is already "
                                "there."),
+    allow_import: list[str] = typer.Option([], "--allow-import", metavar="MODULE", help=
+        "Let the file's task id 'MODULE:...' import MODULE and run its code (repeatable)."),
 ) -> None:
     """Test a policy greedily (learning off), or score a tabular one on a CSV table.
 
     A team file (``*.team.json``) gets Table 6.5's figures over the test episodes. Every kind
     reports ``mean``, ``std``, ``episodes`` and ``seed`` under ``--json``, plus its own.
     """
+    allow_imports(allow_import)
     kind, artifact = kind_for_artifact(policy_path)
     kind.test(artifact, TestRequest(episodes, seed, as_json, baseline, noise, horizon, plot,
                                     regions, inputs, record, data, max_cycles, max_steps,

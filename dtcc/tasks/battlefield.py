@@ -20,6 +20,7 @@ import numpy as np
 from dtcc.errors import ConfigError
 from dtcc.ir.program import InputSpec, Signature
 from dtcc.tasks.battlefield_features import FEATURES
+from dtcc.tasks.imports import check_import
 
 __all__ = ["ACTIONS", "BATTLEFIELD", "BATTLEFIELD_ENV", "TASKS", "MultiAgentTask",
            "get_task", "inspect_task"]
@@ -105,7 +106,7 @@ TASKS: Final[dict[str, Callable[[int], MultiAgentTask]]] = {"battlefield": _batt
 
 
 def get_task(name: str, max_cycles: int = 500) -> MultiAgentTask:
-    """A registered task, or an ``module:function`` entry point inspected live."""
+    """A registered task, or a ``module:function`` entry point the user allowed to import."""
     if name in TASKS:
         return TASKS[name](max_cycles)
     if ":" in name:
@@ -121,6 +122,7 @@ def inspect_task(entry: str, team: str = "", max_cycles: int = 500) -> MultiAgen
     Teams are the agent-name prefixes before the last ``_``; the learning team is ``team``
     or the last prefix in name order, and every other agent is an opponent.
     """
+    check_import(entry)  # it imports the module and calls the function: only if allowed
     task = MultiAgentTask(entry, entry, (), (), (), ())
     try:
         env = task.make_env()

@@ -27,6 +27,7 @@ import numpy as np
 
 from dtcc.errors import DtccError
 from dtcc.ir.program import InputSpec, OutputKind, Signature
+from dtcc.tasks.imports import check_import
 
 __all__ = ["BUILTIN_TASKS", "TaskSpec", "get_task"]
 
@@ -235,7 +236,8 @@ def get_task(task_id: str, **kwargs: Any) -> TaskSpec:
 
     Args:
         task_id: A registered id (``CartPole-v1``) or ``module:Env-vN``, which imports
-            ``module`` first so it can register the environment (gymnasium's own syntax).
+            ``module`` first so it can register the environment (gymnasium's own syntax);
+            only a module the user allowed (``dtcc.tasks.imports``, ``--allow-import``).
         **kwargs: Keyword arguments for ``gymnasium.make``; ``LunarLander-v3`` with
             ``continuous=True`` gives the continuous built-in spec.
 
@@ -258,6 +260,8 @@ def _unknown(task_id: str, error: Exception) -> DtccError:
 
 def _generic(task_id: str, kwargs: Mapping[str, Any]) -> TaskSpec:
     """Read names and bounds from the spaces: inputs ``x0, x1, …``, actions ``a0, a1, …``."""
+    if ":" in task_id:  # gymnasium would import the module: only if the user allowed it
+        check_import(task_id)
     try:
         env = gymnasium.make(task_id, disable_env_checker=True, **kwargs)
     except (gymnasium.error.Error, ModuleNotFoundError) as error:

@@ -75,7 +75,8 @@ def test_generic_spec_from_the_spaces() -> None:
     assert task.max_episode_steps == 500
 
 
-def test_generic_spec_from_a_module_entry_point() -> None:
+def test_generic_spec_from_a_module_entry_point(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("DTCC_ALLOW_IMPORT", "tests.tasks.toy_env,no_such_module_xyz")
     task = get_task("tests.tasks.toy_env:DtccToy-v0")
     assert task.n_inputs == 3 and task.actions == ("a0", "a1")
     assert task.inputs[1].high == 2.0 and math.isinf(task.inputs[2].low)
@@ -87,14 +88,16 @@ def test_generic_spec_from_a_module_entry_point() -> None:
         minmax_bounds(task)
 
 
-def test_unknown_id_suggests_close_matches() -> None:
+def test_unknown_id_suggests_close_matches(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("DTCC_ALLOW_IMPORT", "tests.tasks.toy_env,no_such_module_xyz")
     with pytest.raises(DtccError, match="did you mean CartPole-v1"):
         get_task("CartPol-v1")
     with pytest.raises(DtccError, match="unknown gymnasium environment"):
         get_task("no_such_module_xyz:Foo-v0")
 
 
-def test_unsupported_spaces_are_refused() -> None:
+def test_unsupported_spaces_are_refused(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("DTCC_ALLOW_IMPORT", "tests.tasks.toy_env,no_such_module_xyz")
     with pytest.raises(DtccError, match="not a flat Box"):
         get_task("tests.tasks.toy_env:DtccGrid-v0")
 

@@ -6,6 +6,8 @@ import csv
 import json
 from pathlib import Path
 
+import pytest
+
 from dtcc.kinds.team.loop import evolve_team
 from dtcc.run import RunDir
 from tests.kinds.team.conftest import tiny
@@ -46,7 +48,9 @@ def test_single_tree_baseline_clones_the_tree(tmp_path: Path) -> None:
     assert len({json.dumps(b.leaves.q) for b in bests if b}) == 12  # each learns its own
 
 
-def test_any_parallel_env_with_box_and_discrete_is_a_task() -> None:
+def test_any_parallel_env_with_box_and_discrete_is_a_task(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("DTCC_ALLOW_IMPORT", "magent2.environments.adversarial_pursuit_v4")
     import numpy as np
 
     from dtcc.kinds.team.evaluate import TeamEvaluator, TeamJob

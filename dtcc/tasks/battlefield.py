@@ -21,8 +21,9 @@ from dtcc.errors import ConfigError
 from dtcc.ir.program import InputSpec, Signature
 from dtcc.tasks.battlefield_features import FEATURES
 from dtcc.tasks.imports import check_import
+from dtcc.validate import check_int
 
-__all__ = ["ACTIONS", "BATTLEFIELD", "BATTLEFIELD_ENV", "TASKS", "MultiAgentTask",
+__all__ = ["ACTIONS", "BATTLEFIELD", "BATTLEFIELD_ENV", "MAX_CYCLES", "TASKS", "MultiAgentTask",
            "get_task", "inspect_task"]
 
 ACTIONS: Final[tuple[tuple[str, str], ...]] = (
@@ -105,8 +106,14 @@ BATTLEFIELD: Final = _battlefield()
 TASKS: Final[dict[str, Callable[[int], MultiAgentTask]]] = {"battlefield": _battlefield}
 
 
+MAX_CYCLES: Final = 100_000
+"""Steps of one episode at most (the thesis: 500): an episode's random draws are made for
+every step up front (about 0.2 kB a step for 12 against 12), so ``max_cycles`` bounds memory."""
+
+
 def get_task(name: str, max_cycles: int = 500) -> MultiAgentTask:
     """A registered task, or a ``module:function`` entry point the user allowed to import."""
+    check_int("max_cycles", max_cycles, low=1, high=MAX_CYCLES)
     if name in TASKS:
         return TASKS[name](max_cycles)
     if ":" in name:

@@ -75,3 +75,18 @@ def test_a_huge_tabular_population_is_one_line(tmp_path: Path) -> None:
                       '[search]\nn_p = 10\ngenotype_length = 99999999999999\n'
                       f'[run]\ngenerations = 1\nout = "{tmp_path / "run"}"\n')
     _one_line(_dtcc("evolve", str(config)), "search.genotype_length", "limit")
+
+
+def test_team_max_cycles_are_bounded(tmp_path: Path) -> None:
+    """Item 13: ``--max-cycles 100000000`` once allocated (max_cycles + 1, 12) up front."""
+    from dtcc.tasks.battlefield import MAX_CYCLES
+
+    team = tmp_path / "t.team.json"
+    team.write_text('{"format": "dtcc.team/1"}')
+    _one_line(_dtcc("test", str(team), "--max-cycles", "100000000"), "--max-cycles",
+              str(MAX_CYCLES))
+    for key in ("[task]\nkind = \"team\"\nmax_cycles = 100000000\n",
+                "[task]\nkind = \"team\"\n[test]\nmax_cycles = 100000000\n"):
+        config = tmp_path / "team.toml"
+        config.write_text(key + f'[run]\nout = "{tmp_path / "run"}"\n')
+        _one_line(_dtcc("evolve", str(config)), "max_cycles", str(MAX_CYCLES))

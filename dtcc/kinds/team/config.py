@@ -26,6 +26,7 @@ from dtcc.config import fingerprint as config_fingerprint
 from dtcc.errors import ConfigError
 from dtcc.ge import GEParams
 from dtcc.kinds.team.iql import IQLParams
+from dtcc.tasks.battlefield import MAX_CYCLES
 from dtcc.validate import check_choice, check_int
 
 __all__ = ["BACKENDS", "TABLE_6_3", "FitnessSettings", "TaskSettings", "TeamConfig",
@@ -48,7 +49,7 @@ class TaskSettings:
     """Steps of a training episode (the thesis: 500)."""
 
     def __post_init__(self) -> None:
-        check_int("task.max_cycles", self.max_cycles, low=1)
+        check_int("task.max_cycles", self.max_cycles, low=1, high=MAX_CYCLES)
 
 
 @dataclass(frozen=True)
@@ -90,7 +91,7 @@ class TestSettings:
 
     def __post_init__(self) -> None:
         check_int("test.episodes", self.episodes, low=1)
-        check_int("test.max_cycles", self.max_cycles, low=1)
+        check_int("test.max_cycles", self.max_cycles, low=1, high=MAX_CYCLES)
 
 
 @dataclass(frozen=True)

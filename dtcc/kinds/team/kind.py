@@ -72,13 +72,14 @@ def _test(artifact: Artifact, request: TestRequest) -> dict[str, Any]:
     """Test a team (or, ``--baseline random``, a random team on the same seeds)."""
     from dtcc.kinds.team.team import load_team
     from dtcc.kinds.team.testing import test_random, test_team
+    from dtcc.tasks.battlefield import MAX_CYCLES
 
     request.refuse("team files", "noise", "horizon", "plot", "regions", "inputs", "record",
                    "data", "max_steps", "force")
     check_int("--episodes", request.episodes, 1)
     check_int("--seed", request.seed, 0)
     if request.max_cycles is not None:
-        check_int("--max-cycles", request.max_cycles, 1)
+        check_int("--max-cycles", request.max_cycles, 1, MAX_CYCLES)
     team, baseline = load_team(artifact.path), request.baseline
     if baseline is not None and baseline != "random":
         raise ConfigError("--baseline", f"only 'random' is known, got {baseline!r}")

@@ -40,11 +40,23 @@ out = "{out}"
     return path
 
 
+def checkpoint_log(checkpoint: Path) -> list[dict[str, Any]]:
+    """The log rows a checkpoint counts (``log.jsonl`` beside it; inline in format /2)."""
+    data = json.loads(checkpoint.read_text())
+    if "log" in data:
+        return list(data["log"])
+    with (checkpoint.parent / "log.jsonl").open() as handle:
+        lines = [line for _, line in zip(range(data["log_rows"]), handle, strict=False)]
+    assert len(lines) == data["log_rows"], "log.jsonl lacks rows its checkpoint counts"
+    return [json.loads(line) for line in lines]
+
+
 def final_state(run: Path) -> dict[str, Any]:
     """A checkpoint's search state without wall-clock times (which differ between runs)."""
     data = json.loads((run / "checkpoint.json").read_text())
     state = dict(data["state"])
-    state["log"] = [{k: v for k, v in row.items() if k != "seconds"} for row in data["log"]]
+    state["log"] = [{k: v for k, v in row.items() if k != "seconds"}
+                    for row in checkpoint_log(run / "checkpoint.json")]
     return state
 
 
@@ -56,7 +68,7 @@ def _start(config: Path) -> subprocess.Popen[str]:
 def _wait_for_checkpoint(proc: subprocess.Popen[str], checkpoint: Path) -> None:
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and proc.poll() is None:
-        if checkpoint.exists() and json.loads(checkpoint.read_text())["log"]:
+        if checkpoint.exists() and checkpoint_log(checkpoint):
             return
         time.sleep(0.01)
 
@@ -68,7 +80,7 @@ def kill_after_first_checkpoint(config: Path, checkpoint: Path) -> int:
     assert proc.poll() is None, "the run ended before it could be killed mid-way"
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
-    return len(json.loads(checkpoint.read_text())["log"])
+    return len(checkpoint_log(checkpoint))
 
 
 def interrupt_after_first_checkpoint(config: Path, checkpoint: Path) -> tuple[int, str]:

@@ -4,8 +4,9 @@ What every run directory holds, whatever the kind::
 
     .dtcc-run          marker and lock: which run owns the directory (pid, command, kind)
     config.toml        the resolved configuration, every default written out
-    checkpoint.json    the search state and the log, written atomically per generation
-    log.csv            one row per generation, rewritten from the checkpoint
+    checkpoint.json    the search state and how many log rows it implies, written atomically
+    log.jsonl          one JSON row per generation, exact, appended
+    log.csv            the same rows for people and spreadsheets, appended
 
 Plus each kind's outputs (``best.policy.json``, figures, compiled code) written through
 :meth:`RunDir.file`. The rules, so that nothing a user has is ever damaged:
@@ -16,9 +17,15 @@ Plus each kind's outputs (``best.policy.json``, figures, compiled code) written 
   marker never blocks anything.
 * A directory that holds files but is not a dtcc run is refused unless ``force``; a run
   with a checkpoint is refused unless ``resume`` (or ``force``, which starts over).
-* The checkpoint is written before the log it implies, and on resume the log is rewritten
-  from the checkpoint at once, so a kill between the two never loses a row for good;
-  temporary files left by a killed write are removed when the next run opens the directory.
+* A checkpoint costs the same at generation 2 000 as at generation 1: the state file holds
+  the search's state and a row count, and the log files are appended by the rows since the
+  last checkpoint (a 2 000-generation MountainCar run used to re-encode its whole log into
+  every checkpoint, ``benchmarks/checkpoint.py``). ``log.jsonl`` is appended and synced
+  *before* the checkpoint that counts its rows is swapped in, so the checkpoint never
+  counts a row the log lacks; rows after the count (a kill between the two) and a torn last
+  line are ignored, and on resume both logs are rewritten from the counted rows at once.
+  Checkpoints of format ``dtcc.checkpoint/2`` (the log inside) still resume. Temporary
+  files left by a killed write are removed when the next run opens the directory.
 """
 
 from __future__ import annotations
@@ -41,7 +48,9 @@ from dtcc.errors import DtccError
 
 __all__ = ["CHECKPOINT_FORMAT", "Legacy", "LogRows", "RunDir", "Saved"]
 
-CHECKPOINT_FORMAT = "dtcc.checkpoint/2"
+CHECKPOINT_FORMAT = "dtcc.checkpoint/3"
+INLINE_LOG_FORMAT = "dtcc.checkpoint/2"
+"""The previous format: the same fields, with the whole log inside as ``log``."""
 MARKER = ".dtcc-run"
 LogRows = list[dict[str, Any]]
 
@@ -73,6 +82,7 @@ class RunDir:
         self.path = Path(path)
         self.config = self.path / "config.toml"
         self.log = self.path / "log.csv"
+        self.rows = self.path / "log.jsonl"
         self.checkpoint = self.path / "checkpoint.json"
         self.policy = self.path / "best.policy.json"
         self.plot = self.path / "fitness.png"
@@ -83,6 +93,8 @@ class RunDir:
         """Fingerprint of the configuration this run's checkpoints carry."""
         self._lock: int | None = None
         self._entered = 0
+        self._logged = 0
+        """Rows already in ``log.jsonl`` and ``log.csv`` (a prefix of the run's rows)."""
 
     def file(self, name: str) -> Path:
         """The path of one of the run's outputs."""
@@ -113,22 +125,41 @@ class RunDir:
         self.kind, self.stamp = kind, fingerprint
         if resume:
             saved = self._read(legacy)
-            write_text(self.log, _csv(saved.rows))
+            self._rewrite_logs(saved.rows)
             return saved
         if self.checkpoint.exists() and not force:
             raise DtccError(str(self.path), "already holds a run; pass --resume to continue "
                             "it, --force to start over, or choose another --out")
         if force:
             self.checkpoint.unlink(missing_ok=True)
+        self._rewrite_logs([])
         write_text(self.config, config_text)
         return None
 
+    def _rewrite_logs(self, rows: LogRows) -> None:
+        """Both log files hold exactly ``rows`` (a new run: none; a resume: the counted)."""
+        write_text(self.rows, "".join(_json_line(row) for row in rows))
+        write_text(self.log, _csv(rows))
+        self._logged = len(rows)
+
     def save(self, state: Mapping[str, Any], rows: LogRows) -> None:
-        """Persist a generation: the checkpoint first, then the log it implies."""
+        """Persist a generation: the new rows, then the checkpoint counting them.
+
+        ``rows`` is the whole log so far, which only ever grows; only the rows since the
+        last call are written, so the cost does not grow with the run.
+        """
+        if len(rows) < self._logged:
+            raise DtccError(str(self.checkpoint), f"a log of {len(rows)} rows cannot follow "
+                            f"one of {self._logged}")
+        new = rows[self._logged:]
+        if new:
+            _append(self.rows, "".join(_json_line(row) for row in new), sync=True)
         write_json(self.checkpoint, {"format": CHECKPOINT_FORMAT, "kind": self.kind,
                                      "config": self.stamp, "state": dict(state),
-                                     "log": rows}, indent=None)
-        write_text(self.log, _csv(rows))
+                                     "log_rows": len(rows)}, indent=None)
+        if new:
+            _append(self.log, _csv(new, header=self._logged == 0), sync=False)
+        self._logged = len(rows)
 
     def close(self) -> None:
         """Release the lock (also released by the kernel when the process ends)."""
@@ -195,8 +226,8 @@ class RunDir:
             raise DtccError(where, f"corrupted checkpoint ({exc})") from None
         if not isinstance(data, dict):
             raise DtccError(where, "corrupted checkpoint (not a JSON object)")
-        old = legacy(data) if legacy is not None and data.get("format") != CHECKPOINT_FORMAT \
-            else None
+        known = (CHECKPOINT_FORMAT, INLINE_LOG_FORMAT)
+        old = legacy(data) if legacy is not None and data.get("format") not in known else None
         if old is not None:
             stamp, saved = old
         else:
@@ -207,16 +238,39 @@ class RunDir:
         return saved
 
     def _current(self, data: dict[str, Any], where: str) -> tuple[str, Saved]:
-        if data.get("format") != CHECKPOINT_FORMAT:
+        form = data.get("format")
+        if form not in (CHECKPOINT_FORMAT, INLINE_LOG_FORMAT):
             raise DtccError(where, f"not a {CHECKPOINT_FORMAT} checkpoint of this dtcc "
-                            f"version (format {str(data.get('format'))[:40]!r})")
+                            f"version (format {str(form)[:40]!r})")
         if data.get("kind") != self.kind:
             raise DtccError(where, f"holds a {str(data.get('kind'))[:20]!r} run, not a "
                             f"{self.kind!r} one")
-        state, rows = data.get("state"), data.get("log")
+        state = data.get("state")
         if not isinstance(state, dict):
             raise DtccError(where, "corrupted checkpoint (state is not an object)")
+        rows = data.get("log") if form == INLINE_LOG_FORMAT else \
+            self._counted_rows(data.get("log_rows"), where)
         return str(data.get("config")), Saved(state, check_rows(rows, where))
+
+    def _counted_rows(self, count: object, where: str) -> list[Any]:
+        """The first ``count`` rows of ``log.jsonl`` (later ones no checkpoint counted)."""
+        if not isinstance(count, int) or isinstance(count, bool) or count < 0:
+            raise DtccError(where, "corrupted checkpoint (log_rows is not a row count)")
+        try:
+            with self.rows.open("rb") as handle:
+                lines = [line for _, line in zip(range(count), handle, strict=False)]
+        except FileNotFoundError:
+            lines = []
+        except OSError as exc:
+            raise DtccError(str(self.rows), f"cannot read the run's log ({exc.strerror})"
+                            ) from None
+        if len(lines) < count or (lines and not lines[-1].endswith(b"\n")):
+            raise DtccError(str(self.rows), f"holds fewer rows than the {count} its "
+                            "checkpoint counts; the run cannot resume exactly")
+        try:
+            return [json.loads(line) for line in lines]
+        except ValueError as exc:
+            raise DtccError(str(self.rows), f"corrupted log ({exc})") from None
 
 
 def check_rows(rows: object, where: str) -> LogRows:
@@ -254,10 +308,28 @@ def _is_temporary(name: str) -> bool:
     return name.startswith(".") and name.endswith(".tmp")
 
 
-def _csv(rows: LogRows) -> str:
+def _csv(rows: LogRows, header: bool = True) -> str:
     out = io.StringIO()
     if rows:
         writer = csv.DictWriter(out, fieldnames=list(rows[0]), lineterminator="\n")
-        writer.writeheader()
+        if header:
+            writer.writeheader()
         writer.writerows(rows)
     return out.getvalue()
+
+
+def _json_line(row: Mapping[str, Any]) -> str:
+    """One log row as ``log.jsonl`` holds it (floats keep their 17-digit repr)."""
+    return json.dumps(row, allow_nan=False, separators=(",", ":")) + "\n"
+
+
+def _append(path: Path, text: str, *, sync: bool) -> None:
+    """Append ``text`` to ``path`` (synced to disk first if ``sync``)."""
+    try:
+        with path.open("a", encoding="utf-8") as handle:
+            handle.write(text)
+            if sync:
+                handle.flush()
+                os.fsync(handle.fileno())
+    except OSError as exc:
+        raise DtccError(str(path), f"cannot append the run's log ({exc.strerror})") from None

@@ -26,7 +26,7 @@ import pytest
 from tests.kinds.continuous.test_loop import TINY as CONTINUOUS
 from tests.kinds.tabular.test_run import _tabular_toml
 from tests.kinds.vision.test_cli import CONFIG as VISION
-from tests.runs import LONG_RUN, final_state, tiny_cartpole
+from tests.runs import LONG_RUN, checkpoint_log, final_state, tiny_cartpole
 
 pytestmark = pytest.mark.e2e
 
@@ -50,7 +50,8 @@ generations = {generations}
 out = "{out}"
 """
 
-RUN_FILES = {".dtcc-run", "config.toml", "log.csv", "checkpoint.json", "grammar.bnf"}
+RUN_FILES = {".dtcc-run", "config.toml", "log.csv", "log.jsonl", "checkpoint.json",
+             "grammar.bnf"}
 """What a run directory may hold before its run has finished (tabular writes its grammar)."""
 
 
@@ -129,7 +130,7 @@ def _interrupt(config: Path, checkpoint: Path) -> tuple[int, str]:
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 240
     while time.monotonic() < deadline and proc.poll() is None:
-        if checkpoint.exists() and json.loads(checkpoint.read_text())["log"]:
+        if checkpoint.exists() and checkpoint_log(checkpoint):
             break
         time.sleep(0.05)
     assert proc.poll() is None, proc.communicate()[1]
@@ -145,7 +146,7 @@ def test_ctrl_c_keeps_the_checkpoint_writes_nothing_final_and_resumes_exactly(
     status, err = _interrupt(case.write(tmp_path, out, 1), out / "checkpoint.json")
     assert status == 130, err
     assert {p.name for p in out.iterdir()} <= RUN_FILES, sorted(p.name for p in out.iterdir())
-    done = len(json.loads((out / "checkpoint.json").read_text())["log"])
+    done = len(checkpoint_log(out / "checkpoint.json"))
     # The hint is the real command: the same arguments, resuming in the run's directory.
     hint = shlex.split(err.rpartition("continue with: ")[2])
     assert hint[:2] == ["dtcc", "evolve"] and hint[-3:] == ["--out", str(out), "--resume"]
@@ -194,7 +195,7 @@ def test_the_shared_flags_mean_the_same_for_every_kind(case: Case, tmp_path: Pat
     assert done.returncode == 0, done.stderr
     assert done.stderr == ""  # --quiet: no progress
     assert not (tmp_path / "unused").exists()
-    log = json.loads((out / "checkpoint.json").read_text())["log"]
+    log = checkpoint_log(out / "checkpoint.json")
     assert [row["generation"] for row in log] == [0, 1]  # N = 1 after the initial one
     recorded = (out / "config.toml").read_text()
     assert "seed = 7" in recorded and "generations = 1" in recorded

@@ -19,7 +19,7 @@ from dtcc.cli import main
 from dtcc.config import load
 from dtcc.kinds.registry import evolve
 from dtcc.run import RunDir
-from tests.runs import LONG_RUN, final_state, tiny_cartpole
+from tests.runs import LONG_RUN, checkpoint_log, final_state, tiny_cartpole
 
 pytestmark = pytest.mark.e2e
 
@@ -65,7 +65,7 @@ def _logged(checkpoint: Path, proc: subprocess.Popen[str], rows: int = 1) -> int
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and proc.poll() is None:
         if checkpoint.exists():
-            done = len(json.loads(checkpoint.read_text())["log"])
+            done = len(checkpoint_log(checkpoint))
             if done >= rows:
                 return done
         time.sleep(0.02)
@@ -92,7 +92,7 @@ def test_sigkilled_run_leaves_no_dask_workers_and_resumes_exactly(tmp_path: Path
     while any(_alive(pid) for pid in workers) and time.monotonic() < deadline:
         time.sleep(0.1)
     assert not [pid for pid in workers if _alive(pid)], "workers outlived their run"
-    done = len(json.loads((tmp_path / "run" / "checkpoint.json").read_text())["log"])
+    done = len(checkpoint_log(tmp_path / "run" / "checkpoint.json"))
     assert main(["evolve", str(config), "--resume", "--generations", str(done + 1),
                  "--quiet"]) == 0  # locally: the scheduler is no part of the run
     assert final_state(tmp_path / "run") == final_state(_reference(tmp_path, done + 1))
@@ -135,7 +135,7 @@ def test_lost_scheduler_is_one_line_and_resume_ends_as_uninterrupted(tmp_path: P
     assert len(lines) == 1 and lines[0].startswith(f"dtcc: error: {address}: lost the Dask "
                                                    "scheduler"), err
     assert "--resume" in lines[0]
-    done = len(json.loads(checkpoint.read_text())["log"])
+    done = len(checkpoint_log(checkpoint))
     assert 2 <= done < LONG_RUN + 1
     assert main(["evolve", str(config), "--resume", "--generations", str(done + 1),
                  "--quiet"]) == 0  # locally, without --scheduler
@@ -158,7 +158,7 @@ def test_ctrl_c_to_the_terminal_finishes_the_generation_and_closes_the_cluster(
     assert proc.returncode == 130, err
     assert "--resume" in err and "Traceback" not in err
     assert not [pid for pid in workers if _alive(pid)]
-    done = len(json.loads((tmp_path / "run" / "checkpoint.json").read_text())["log"])
+    done = len(checkpoint_log(tmp_path / "run" / "checkpoint.json"))
     assert main(["evolve", str(config), "--resume", "--generations", str(done),
                  "--quiet"]) == 0
     assert final_state(tmp_path / "run") == final_state(_reference(tmp_path, done))

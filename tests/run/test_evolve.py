@@ -9,6 +9,7 @@ from dtcc.cli import main
 from dtcc.config import load
 from tests.runs import (
     LONG_RUN,
+    checkpoint_log,
     final_state,
     interrupt_after_first_checkpoint,
     killed_and_resumed,
@@ -88,8 +89,8 @@ def test_ctrl_c_finishes_the_generation_and_exits_cleanly(tmp_path: Path) -> Non
     status, err = interrupt_after_first_checkpoint(config, checkpoint)
     assert status == 130, err
     assert "--resume" in err and "Traceback" not in err
-    data = json.loads(checkpoint.read_text())
-    assert 1 <= len(data["log"]) < LONG_RUN + 1
-    assert main(["evolve", str(config), "--resume", "--generations", str(len(data["log"])),
+    log = checkpoint_log(checkpoint)
+    assert 1 <= len(log) < LONG_RUN + 1
+    assert main(["evolve", str(config), "--resume", "--generations", str(len(log)),
                  "--quiet"]) == 0
     assert (tmp_path / "int" / "best.policy.json").exists()

@@ -10,22 +10,23 @@ import pytest
 from dtcc.cli import main
 from dtcc.kinds.episodic import LOG_COLUMNS
 from tests.kinds.tabular.test_run import _tabular_toml
-from tests.runs import final_state, tiny_cartpole
+from tests.runs import checkpoint_log, final_state, tiny_cartpole
 
 
 def _as_version_1(checkpoint: Path) -> None:
     """Rewrite a checkpoint as dtcc 0.1 wrote it (discrete and co-evolution runs)."""
     data = json.loads(checkpoint.read_text())
     old = {"format": "dtcc.checkpoint/1", "config": data["config"], **data["state"],
-           "log": [[row[c] for c in LOG_COLUMNS] for row in data["log"]]}
+           "log": [[row[c] for c in LOG_COLUMNS] for row in checkpoint_log(checkpoint)]}
     checkpoint.write_text(json.dumps(old))
 
 
 def _as_tabular_version_1(checkpoint: Path) -> None:
     data = json.loads(checkpoint.read_text())
-    checkpoint.write_text(json.dumps({"format": "dtcc.kinds.tabular.checkpoint/1",
+    checkpoint.write_text(json.dumps({"format": "dtcc.tabular.checkpoint/1",
                                       "config": data["config"],
-                                      "search": data["state"]["search"], "log": data["log"]}))
+                                      "search": data["state"]["search"],
+                                      "log": checkpoint_log(checkpoint)}))
 
 
 def _gym(tmp_path: Path, out: str, generations: int) -> Path:

@@ -13,7 +13,7 @@ import pytest
 
 from dtcc.errors import DtccError
 from dtcc.run import RunDir
-from tests.runs import LONG_RUN, tiny_cartpole
+from tests.runs import LONG_RUN, final_state, tiny_cartpole
 
 
 def _config(tmp_path: Path, out: Path, generations: int = 1, n_p: int = 4,
@@ -165,6 +165,71 @@ def test_open_refuses_an_existing_run_without_resume(tmp_path: Path) -> None:
         RunDir(tmp_path).open("tabular", "a = 1\n", "f", resume=True)
     saved = RunDir(tmp_path).open("discrete", "a = 1\n", "f", resume=True)
     assert saved is not None and saved.state == {"x": 1} and saved.rows[0]["seconds"] == 0.5
+
+
+def _rows(n: int) -> list[dict[str, float]]:
+    return [{"generation": g, "best": g / 3, "seconds": 0.1 * g} for g in range(n)]
+
+
+def _saved_rows(path: Path) -> list[dict[str, object]]:
+    saved = RunDir(path).open("discrete", "a = 1\n", "f", resume=True)
+    assert saved is not None
+    return saved.rows
+
+
+def test_a_checkpoint_writes_only_the_rows_since_the_last_one(tmp_path: Path) -> None:
+    run = RunDir(tmp_path)
+    run.open("discrete", "a = 1\n", "f", resume=False)
+    sizes = []
+    for n in (1, 2, 50, 51, 2000):
+        run.save({"x": 1}, _rows(n))
+        sizes.append(run.checkpoint.stat().st_size)
+        assert len(run.rows.read_text().splitlines()) == n
+        assert len(run.log.read_text().splitlines()) == n + 1  # and the header
+    run.close()
+    assert max(sizes) - min(sizes) <= 3  # the row count's digits: no log inside
+    assert json.loads(run.checkpoint.read_text())["log_rows"] == 2000
+    assert _saved_rows(tmp_path) == _rows(2000)
+
+
+def test_rows_no_checkpoint_counted_are_dropped_on_resume(tmp_path: Path) -> None:
+    run = RunDir(tmp_path)
+    run.open("discrete", "a = 1\n", "f", resume=False)
+    run.save({"x": 1}, _rows(3))
+    run.close()
+    with run.rows.open("a") as handle:  # killed after the log's append, before the checkpoint
+        handle.write('{"generation":3,"best":1.0,"seconds":0.3}\n{"generation":4,"be')
+    assert _saved_rows(tmp_path) == _rows(3)
+    assert run.rows.read_text().count("\n") == 3 and "generation\":3" not in run.rows.read_text()
+    assert len(run.log.read_text().splitlines()) == 4
+
+
+def test_a_log_shorter_than_its_checkpoint_is_one_clear_error(tmp_path: Path) -> None:
+    run = RunDir(tmp_path)
+    run.open("discrete", "a = 1\n", "f", resume=False)
+    run.save({"x": 1}, _rows(3))
+    run.close()
+    run.rows.write_text("\n".join(run.rows.read_text().splitlines()[:2]) + "\n")
+    with pytest.raises(DtccError, match="fewer rows than the 3"):
+        RunDir(tmp_path).open("discrete", "a = 1\n", "f", resume=True)
+
+
+@pytest.mark.e2e
+def test_a_checkpoint_with_its_log_inside_still_resumes_exactly(tmp_path: Path) -> None:
+    whole, part = tmp_path / "whole", tmp_path / "part"
+    assert _dtcc("evolve", str(_config(tmp_path, whole, generations=3)), "--quiet"
+                 ).returncode == 0
+    assert _dtcc("evolve", str(_config(tmp_path, part, generations=1)), "--quiet"
+                 ).returncode == 0
+    data = json.loads((part / "checkpoint.json").read_text())
+    rows = [json.loads(line) for line in (part / "log.jsonl").read_text().splitlines()]
+    del data["log_rows"]
+    (part / "checkpoint.json").write_text(json.dumps({**data, "format": "dtcc.checkpoint/2",
+                                                      "log": rows}))
+    (part / "log.jsonl").unlink()  # dtcc before the appended log wrote none
+    assert _dtcc("evolve", str(_config(tmp_path, part, generations=3)), "--resume", "--quiet"
+                 ).returncode == 0
+    assert final_state(whole) == final_state(part)
 
 
 def test_every_optimiser_fits_the_search_seam() -> None:

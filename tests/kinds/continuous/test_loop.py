@@ -19,6 +19,7 @@ from dtcc.run import RunDir
 from dtcc.tasks import get_task
 from tests.runs import (
     LONG_RUN,
+    checkpoint_log,
     final_state,
     interrupt_after_first_checkpoint,
     killed_and_resumed,
@@ -146,10 +147,10 @@ def test_ctrl_c_finishes_the_generation_and_exits_cleanly(tmp_path: Path) -> Non
     status, err = interrupt_after_first_checkpoint(config, checkpoint)
     assert status == 130, err
     assert "--resume" in err and "Traceback" not in err
-    data = json.loads(checkpoint.read_text())
-    assert 1 <= len(data["log"]) < LONG_RUN + 1
-    assert len(data["state"]["umda"]["history"]) == len(data["log"])
-    assert main(["evolve", str(config), "--resume", "--generations", str(len(data["log"])),
+    data, log = json.loads(checkpoint.read_text()), checkpoint_log(checkpoint)
+    assert 1 <= len(log) < LONG_RUN + 1
+    assert len(data["state"]["umda"]["history"]) == len(log)
+    assert main(["evolve", str(config), "--resume", "--generations", str(len(log)),
                  "--quiet"]) == 0
     assert (tmp_path / "int" / "actions.png").exists()
 

@@ -17,6 +17,7 @@ from dtcc.kinds.vision.run import evolve_pipeline, make_pairs
 from dtcc.policy import load
 from dtcc.run import RunDir
 from dtcc.run.seeds import generator
+from tests.runs import checkpoint_log
 
 TINY = {"task": {"kind": "vision", "env": "PongNoFrameskip-v4", "max_steps": 40},
         "vision": {"population": 4}, "tree": {"population": 4, "tournament": 2},
@@ -34,7 +35,7 @@ def _config(**run: object) -> VisionConfig:
 def _state(path: Path) -> dict[str, object]:
     data = json.loads((path / "checkpoint.json").read_text())
     return {"state": data["state"], "log": [{k: v for k, v in r.items() if k != "seconds"}
-                                            for r in data["log"]]}
+                                            for r in checkpoint_log(path / "checkpoint.json")]}
 
 
 def test_resume_equals_uninterrupted_and_the_log_has_figure_5_5s_columns(

@@ -2,7 +2,7 @@
 evaluation against the thesis code's fixed ones (issue 27, item 1).
 
     python benchmarks/mountaincar_seeding.py --setting fixed --write
-    python benchmarks/mountaincar_seeding.py --setting fresh --config examples/mountaincar_oblique.toml
+    python benchmarks/mountaincar_seeding.py --setting fresh --seeds 0 1
 
 ``--setting`` picks ``[fitness]``'s seeding: ``fresh`` (the default: every evaluation its
 own training starts and Q-learning stream), ``fixed`` (the thesis code: every evaluation

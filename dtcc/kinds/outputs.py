@@ -129,7 +129,9 @@ def finish(config: RunConfig, run_dir: RunDir, task: TaskSpec, grammar: Grammar,
     ``policy.c`` and ``policy.md`` are compiled from it.
     """
     untested = best_policy(config, task, grammar, best, None, command)
-    test = test_policy(untested, task, config.test.episodes, config.run.seed, config.test.noise)
+    backend = config.fitness.backend  # the run's episodes, everywhere
+    test = test_policy(untested, task, config.test.episodes, config.run.seed, config.test.noise,
+                       backend)
     policy = best_policy(config, task, grammar, best, test, command)
     policy.save(run_dir.policy)
     title = f"{task.id} — {Path(str(grammar.path)).name}"
@@ -137,7 +139,8 @@ def finish(config: RunConfig, run_dir: RunDir, task: TaskSpec, grammar: Grammar,
                  [r["mean"] for r in rows], title, threshold=task.solve_threshold)
     if task.output_kind == "continuous":
         _actions_figure(run_dir, task, title)
-    simplified = simplify(policy, task, config.test.episodes, config.run.seed)
+    simplified = simplify(policy, task, config.test.episodes, config.run.seed,
+                          backend=backend)
     simplified.policy.save(run_dir.simplified)
     files = {name: text for target in ("python", "c", "markdown")
              for name, text in render(simplified.policy, target, "policy").items()}

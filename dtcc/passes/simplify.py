@@ -97,11 +97,14 @@ def resolved(policy: Policy) -> Policy:
 
 
 def simplify(policy: Policy, task: TaskSpec, episodes: int = 100, seed: int = 0,
-             proof_only: bool = False) -> Simplified:
-    """Run the passes on a resolved policy and re-test it on the same test episodes."""
+             proof_only: bool = False, backend: str = "auto") -> Simplified:
+    """Run the passes on a resolved policy and re-test it on the same test episodes.
+
+    ``backend`` runs the test and visit episodes (a run's ``[fitness] backend``).
+    """
     policy = resolved(policy)
     tree = policy.program.tree
-    before_test = test_policy(policy, task, episodes, seed)
+    before_test = test_policy(policy, task, episodes, seed, backend=backend)
     kept = proven(tree, proof_bounds(policy, task))
     names = list(PROVEN)
     final = kept
@@ -109,14 +112,15 @@ def simplify(policy: Policy, task: TaskSpec, episodes: int = 100, seed: int = 0,
         test_seed = np.random.SeedSequence(seed, spawn_key=TEST_SPAWN_KEY)
         outputs = policy.program.outputs
         pruned, _ = visits(kept, task, episodes, test_seed, features=policy.program.features,
-                           table=outputs.table if outputs.kind == "continuous" else None)
+                           table=outputs.table if outputs.kind == "continuous" else None,
+                           backend=backend)
         final = merge(pruned)
         names += [f"visits({episodes} episodes, seed {seed})", "merge"]
     program = replace(policy.program, tree=final)
     draft = Policy(program, {leaf.id: LeafStats(action=action_of(leaf.output))
                              for leaf in leaves(final)}, policy.metrics, policy.provenance)
     # Coverage is measured on the final tree over the same test episodes visits counted on.
-    after_test = test_policy(draft, task, episodes, seed)
+    after_test = test_policy(draft, task, episodes, seed, backend=backend)
     shares = _coverage(after_test.leaf_visits)
     table = {leaf.id: LeafStats(action=action_of(leaf.output), coverage=shares.get(leaf.id, 0.0))
              for leaf in leaves(final)}

@@ -29,7 +29,8 @@ __all__ = ["prune_unvisited", "visits"]
 def visits(tree: Tree, task: TaskSpec, episodes: int, seed: int | np.random.SeedSequence,
            leaf_actions: Mapping[int, int] | None = None, *,
            features: Features | None = None,
-           table: tuple[tuple[float, ...], ...] | None = None) -> tuple[Tree, dict[int, float]]:
+           table: tuple[tuple[float, ...], ...] | None = None,
+           backend: str = "auto") -> tuple[Tree, dict[int, float]]:
     """Prune never-visited branches after ``episodes`` greedy test episodes.
 
     Args:
@@ -41,6 +42,7 @@ def visits(tree: Tree, task: TaskSpec, episodes: int, seed: int | np.random.Seed
         leaf_actions: Greedy action per learned leaf id, if the tree still has learned leaves.
         features: The policy's feature stage (``minmax`` for the oblique grammars).
         table: A continuous policy's action table; its learned leaves resolve to ``Slot``s.
+        backend: Where the episodes run (``auto``, ``native``, ``gymnasium``: same numbers).
 
     Returns:
         The pruned tree with leaves renumbered in pre-order and fixed outputs, and
@@ -55,7 +57,7 @@ def visits(tree: Tree, task: TaskSpec, episodes: int, seed: int | np.random.Seed
 
     resolved = resolve_leaves(tree, leaf_actions, slots=table is not None)
     result = evaluate_greedy(resolved, None, task, episodes, seed, features=features,
-                             table=table)
+                             table=table, backend=backend)
     pruned = number_leaves(prune_unvisited(resolved, result.leaf_visits))
     # Pre-order survives pruning, so the surviving leaves' counts line up with the new ids.
     kept = [count for count in _leaf_counts(resolved, result.leaf_visits) if count > 0]

@@ -17,11 +17,13 @@ TEST_SPAWN_KEY = key("test")
 
 
 def test_policy(policy: Policy, task: TaskSpec, episodes: int, seed: int,
-                noise: float = 0.0) -> TestResult:
+                noise: float = 0.0, backend: str = "auto") -> TestResult:
     """Greedy test (learning off) of a resolved policy on ``episodes`` fresh episodes.
 
     A continuous policy's ``Slot(k)`` leaves send row ``k`` of its own action table; a
     ``Learned()`` leaf takes the action its leaf table records (as ``dtcc compile`` does).
+    ``backend`` is where the episodes run (a run's finish passes its ``[fitness] backend``);
+    every backend gives the same numbers.
 
     Raises:
         PolicyError: the policy does not fit ``task`` (see ``check_fits``).
@@ -29,7 +31,7 @@ def test_policy(policy: Policy, task: TaskSpec, episodes: int, seed: int,
     check_fits(policy, task)
     outputs = policy.program.outputs
     table = outputs.table if outputs.kind == "continuous" else None
-    evaluator = make_evaluator(task, None, 1, None, policy.program.features)
+    evaluator = make_evaluator(task, None, 1, None, policy.program.features, backend)
     try:
         return evaluator.evaluate(policy.program.tree, policy.leaf_actions(), episodes,
                                   np.random.SeedSequence(seed, spawn_key=TEST_SPAWN_KEY), noise,

@@ -33,6 +33,10 @@ import time
 import tomllib
 from pathlib import Path
 
+from results_io import add_write_flag, read_results, save
+
+NAME = "refactor_identity.json"
+
 # (name, config relative to the root, OLD --generations, NEW --generations)
 CONFIGS = [
     ("cartpole", "examples/quick/cartpole.toml", None, None),
@@ -91,7 +95,7 @@ def first_difference(a, b, where: str = "$") -> str | None:
                 return d
         return None
     if isinstance(a, list):
-        for i, (x, y) in enumerate(zip(a, b)):
+        for i, (x, y) in enumerate(zip(a, b, strict=False)):
             d = first_difference(x, y, f"{where}[{i}]")
             if d:
                 return d
@@ -181,11 +185,10 @@ def main() -> None:
                     help="which sides to run (a side not run keeps its earlier output dir)")
     ap.add_argument("--new-dir-name", default="new",
                     help="NEW side's run dirs are WORK/NAME/<config> (default: new)")
-    ap.add_argument("--results", type=Path, default=None)
+    add_write_flag(ap)
     args = ap.parse_args()
     old_root, new_root = args.old_root.resolve(), args.new_root.resolve()
-    results_path = args.results or new_root / "benchmarks/results/refactor_identity.json"
-    report = json.loads(results_path.read_text()) if results_path.exists() else {}
+    report = read_results(NAME, args.write)
     report.setdefault("configs", {})
     report["old_root"], report["new_root"] = str(old_root), str(new_root)
     for root, side in ((old_root, "old"), (new_root, "new")):
@@ -214,8 +217,9 @@ def main() -> None:
                                      "log_first_difference")},
               entry.get("old", {}).get("wall_seconds"), entry.get("new", {}).get("wall_seconds"),
               flush=True)
-        results_path.parent.mkdir(parents=True, exist_ok=True)
-        results_path.write_text(json.dumps(report, indent=2) + "\n")
+    report.pop("command", None)
+    report.pop("provenance", None)
+    save(NAME, report, args.write)
 
 
 if __name__ == "__main__":

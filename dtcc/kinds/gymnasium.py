@@ -21,8 +21,8 @@ from dtcc.errors import ConfigError
 from dtcc.grammar import Grammar
 from dtcc.ir import to_text
 from dtcc.kinds.configured import Configured
-from dtcc.kinds.policies import removals, simplify_report
 from dtcc.kinds.registry import RunRequest
+from dtcc.kinds.reports import removals, simplify_report
 from dtcc.kinds.workspace import grammar_for, resolve_config, task_for
 from dtcc.run import Reporter, RunDir, RunOutcome
 from dtcc.tasks import TaskSpec

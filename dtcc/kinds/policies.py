@@ -209,6 +209,7 @@ def render_policy(artifact: Artifact, target: str, name: str) -> dict[str, str]:
 
 def simplify_policy(artifact: Artifact, request: SimplifyRequest) -> None:
     """Proven passes, then (unless ``proof_only``) visit pruning; optionally rounding."""
+    from dtcc.kinds.reports import removals, simplify_report
     from dtcc.passes.simplify import simplify
     from dtcc.review.rounding import round_policy
     from dtcc.rl.scoring import policy_task
@@ -230,27 +231,3 @@ def simplify_policy(artifact: Artifact, request: SimplifyRequest) -> None:
     for line in lines:
         console.print(line, soft_wrap=True)
     console.print(f"wrote {request.out}")
-
-
-def _cell(value: float | int | None) -> str:
-    if value is None:
-        return "—"
-    return f"{value:.4g}" if isinstance(value, float) else str(value)
-
-
-def simplify_report(result: Any) -> Table:
-    """The before/after table of a ``dtcc.passes.simplify.Simplified``."""
-    table = Table(title="simplification")
-    table.add_column("")
-    for name in ("splits", "leaves", "depth", "M", "test mean"):
-        table.add_column(name, justify="right")
-    for label, f in (("before", result.before), ("after", result.after)):
-        table.add_row(label, *(_cell(v) for v in (f.splits, f.leaves, f.depth,
-                                                   f.complexity_M, f.test_mean)))
-    return table
-
-
-def removals(result: Any) -> str:
-    """Which removals rest on a proof and which only on the test episodes."""
-    return (f"splits removed: {result.proven_removed} proven (algebra, deadcode, merge), "
-            f"{result.empirical_removed} empirical (never visited in the test episodes)")

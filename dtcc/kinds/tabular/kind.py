@@ -99,7 +99,7 @@ def _render(artifact: Artifact, target: str, name: str) -> dict[str, str]:
 
 def _simplify(artifact: Artifact, request: SimplifyRequest) -> None:
     """The proven passes only (a table has no episodes to count visits in)."""
-    from dtcc.kinds.policies import removals, simplify_report
+    from dtcc.kinds.reports import removals, simplify_report
     from dtcc.kinds.tabular.simplify import simplify_table
     from dtcc.policy import load
 

@@ -43,8 +43,10 @@ def test_every_benchmark_offers_write(script: str, tmp_path: Path) -> None:
     assert done.returncode == 0, done.stderr
     assert "--write" in done.stdout
     source = (BENCHMARKS / script).read_text()
-    assert "write_text" not in source and '"results"' not in source, (
-        f"{script} writes a file itself; results go through results_io.save")
+    # A benchmark may write scratch files (a config variant, checkpoints it times), but a
+    # results file only through results_io.save, which honours --write.
+    assert "json.dump(" not in source and '"results"' not in source, (
+        f"{script} writes a results file itself; results go through results_io.save")
 
 
 def test_continuous_runs_has_a_default_config(tmp_path: Path) -> None:

@@ -7,31 +7,28 @@ the result, so the run can keep the leaves of the best individuals; an agent's f
 the 70th percentile (midpoint) of its per-episode returns (specs/battlefield.md).
 
 Two backends give the same numbers: this module's, which steps PettingZoo's environment,
-and ``dtcc.kinds.team.native``'s one numba call per evaluation; ``resolve_backend`` picks
-(``[fitness] backend``).
+and ``dtcc.kinds.team.native``'s one numba call per evaluation; ``dtcc.kinds.team.backend``
+picks by ``[fitness] backend``.
 """
 
 from __future__ import annotations
 
-import importlib.util
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Final, Literal
+from typing import Final
 
 import numpy as np
 
-from dtcc.errors import ConfigError
 from dtcc.ir.nodes import Tree
 from dtcc.ir.treecache import TreeCache
-from dtcc.kinds.team.config import BACKENDS
 from dtcc.kinds.team.episode import EpisodeResult, Member, run_episode
 from dtcc.kinds.team.iql import IQLParams, Learner
 from dtcc.kinds.team.tree import FlatTree
 from dtcc.rl.evaluator import INVALID_FITNESS
-from dtcc.tasks.battlefield import BATTLEFIELD_ENV, MultiAgentTask, get_task
+from dtcc.tasks.battlefield import MultiAgentTask, get_task
 
-__all__ = ["INVALID", "LeafData", "TeamEvaluator", "TeamJob", "TeamResult", "factory",
-           "native_supported", "percentile70", "resolve_backend"]
+__all__ = ["INVALID", "LeafData", "TeamEvaluator", "TeamJob", "TeamResult",
+           "percentile70"]
 
 INVALID: Final = INVALID_FITNESS
 """Fitness of a genotype that maps to no tree (the one value of every episode kind)."""
@@ -122,43 +119,3 @@ class TeamEvaluator:
         n_leaves = FlatTree(tree).n_leaves
         return self.member(tree, Learner.create(n_leaves, self.task.n_actions, self.params,
                                                 rng))
-
-
-def native_supported(task: MultiAgentTask) -> bool:
-    """True for Battlefield with the thesis' arguments (the game the native engine plays)."""
-    return (task.id == "battlefield" and task.features == "battlefield"
-            and dict(task.env) == dict(BATTLEFIELD_ENV))
-
-
-def resolve_backend(backend: str, task: MultiAgentTask) -> Literal["native", "pettingzoo"]:
-    """The backend a team run (or test) uses: ``auto`` is native where it can be.
-
-    Raises:
-        ConfigError: An unknown name, or ``native`` for another task or without numba.
-    """
-    if backend not in BACKENDS:
-        raise ConfigError("fitness.backend", f"must be one of {', '.join(BACKENDS)}, "
-                                             f"got {backend!r}")
-    numba = importlib.util.find_spec("numba") is not None
-    if backend == "pettingzoo" or (backend == "auto" and not (native_supported(task)
-                                                               and numba)):
-        return "pettingzoo"
-    if not native_supported(task):
-        raise ConfigError("fitness.backend", f"'native' plays only Battlefield with the "
-                          f"thesis' arguments, not {task.id}; use 'auto' or 'pettingzoo'")
-    if not numba:
-        raise ConfigError("fitness.backend", "'native' needs numba: pip install "
-                                             "\"dtcc[marl]\" (or use 'auto' or 'pettingzoo')")
-    return "native"
-
-
-def factory(task_id: str, max_cycles: int, params: IQLParams,
-            backend: str = "auto") -> TeamEvaluator:
-    """What each worker process builds (``make_executor``'s factory), of either backend."""
-    if resolve_backend(backend, get_task(task_id, max_cycles)) == "pettingzoo":
-        return TeamEvaluator(task_id, max_cycles, params)
-    from dtcc.kinds.team.native.evaluate import NativeTeamEvaluator  # imports numba
-
-    return NativeTeamEvaluator(task_id, max_cycles, params)
-
-

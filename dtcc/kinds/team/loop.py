@@ -31,9 +31,10 @@ import numpy as np
 from dtcc.ge import GrammaticalEvolution
 from dtcc.grammar import Grammar, load
 from dtcc.kinds.episodic import Mapped, Mapper
+from dtcc.kinds.team.backend import factory, resolve_backend
 from dtcc.kinds.team.best import AgentBest, read_bests
 from dtcc.kinds.team.config import TeamConfig, dump_toml, fingerprint
-from dtcc.kinds.team.evaluate import INVALID, TeamJob, TeamResult, factory, resolve_backend
+from dtcc.kinds.team.evaluate import INVALID, TeamJob, TeamResult
 from dtcc.kinds.workspace import resolve_grammar
 from dtcc.run import Reporter, RunDir, RunOutcome, Saved, map_jobs
 from dtcc.run.plan import Plan, run_plan

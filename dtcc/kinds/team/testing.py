@@ -18,8 +18,9 @@ import numpy as np
 
 from dtcc.ir.nodes import Action
 from dtcc.ir.walk import leaves as walk_leaves
+from dtcc.kinds.team.backend import factory
 from dtcc.kinds.team.episode import EpisodeResult, Member
-from dtcc.kinds.team.evaluate import TeamEvaluator, factory
+from dtcc.kinds.team.evaluate import TeamEvaluator
 from dtcc.kinds.team.files import KEYS
 from dtcc.kinds.team.iql import IQLParams, Learner
 from dtcc.kinds.team.team import Team

@@ -23,8 +23,9 @@ from dtcc.cli import main  # noqa: E402
 from dtcc.errors import ConfigError  # noqa: E402
 from dtcc.ir.parse import parse  # noqa: E402
 from dtcc.kinds.team import testing  # noqa: E402
+from dtcc.kinds.team.backend import factory, resolve_backend  # noqa: E402
 from dtcc.kinds.team.config import fingerprint, from_dict  # noqa: E402
-from dtcc.kinds.team.evaluate import TeamEvaluator, factory, resolve_backend  # noqa: E402
+from dtcc.kinds.team.evaluate import TeamEvaluator  # noqa: E402
 from dtcc.kinds.team.iql import IQLParams  # noqa: E402
 from dtcc.kinds.team.native.evaluate import NativeTeamEvaluator  # noqa: E402
 from dtcc.kinds.team.team import Agent, Team, load_team  # noqa: E402
@@ -127,7 +128,8 @@ def test_dtcc_test_is_native_and_equal(runs: dict[str, Any], capsys: pytest.Capt
     assert {k: shown[k] for k in native[0]} == native[0]
 
 
-def test_auto_is_native_and_the_backend_is_checked() -> None:
+def test_auto_is_native_and_the_backend_is_checked(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("DTCC_ALLOW_IMPORT", "magent2.environments.adversarial_pursuit_v4")
     task = get_task("battlefield", 10)
     assert resolve_backend("auto", task) == "native"
     assert resolve_backend("pettingzoo", task) == "pettingzoo"

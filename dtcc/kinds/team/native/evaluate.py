@@ -22,11 +22,11 @@ from numpy.typing import NDArray
 from dtcc.ir.nodes import Tree
 from dtcc.ir.treecache import TreeCache
 from dtcc.kinds.team.episode import EpisodeResult, Member
-from dtcc.kinds.team.evaluate import TeamEvaluator, native_supported
+from dtcc.kinds.team.evaluate import TeamEvaluator
 from dtcc.kinds.team.iql import IQLParams, Learner
 from dtcc.kinds.team.native.engine import Engine
 from dtcc.kinds.team.native.kernel import team_episodes
-from dtcc.kinds.team.native.rules import Rules
+from dtcc.kinds.team.native.rules import Rules, native_supported
 from dtcc.kinds.team.tree import FlatTree
 from dtcc.rl.native.lower import lower
 from dtcc.tasks.battlefield import get_task

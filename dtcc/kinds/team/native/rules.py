@@ -23,7 +23,7 @@ from typing import Any, Final
 import numpy as np
 from numpy.typing import NDArray
 
-from dtcc.tasks.battlefield import BATTLEFIELD_ENV
+from dtcc.tasks.battlefield import BATTLEFIELD_ENV, MultiAgentTask
 
 __all__ = ["KILL_REWARD", "Layout", "Rules", "battlefield_layout", "circle", "minstd_seed",
            "view_mask"]
@@ -199,3 +199,9 @@ def minstd_seed(seed: int) -> int:
     s32 = (int(seed) + 2**31) % 2**32 - 2**31
     state = (s32 % 2**64) % MINSTD_M
     return state if state != 0 else 1
+
+
+def native_supported(task: MultiAgentTask) -> bool:
+    """True for Battlefield with the thesis' arguments (the game the native engine plays)."""
+    return (task.id == "battlefield" and task.features == "battlefield"
+            and dict(task.env) == dict(BATTLEFIELD_ENV))

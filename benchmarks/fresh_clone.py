@@ -5,9 +5,9 @@
 Clones the current commit into a temporary folder (no files of this checkout come along),
 runs its ``.ci/run`` (a new virtual environment, a non-editable install, ruff, mypy and the
 README's test command) and then, in that environment, the quick start as a new user types
-it from the clone: ``dtcc evolve examples/quick/cartpole.toml`` twice (the first run compiles
-the native kernels, the second loads them from numba's cache). The README's install and
-quick-start times are these numbers; the load average says how shared the 2 cores were.
+it from the clone: ``dtcc evolve examples/quick/cartpole.toml`` twice (the suite has already
+compiled the native kernels, so both load them from numba's cache). The README's install
+and quick-start times are these numbers; the load average says how shared the 2 cores were.
 """
 
 from __future__ import annotations
@@ -33,7 +33,8 @@ def _timed(command: list[str], cwd: Path, env: dict[str, str] | None = None
 
 def _suite_figures(output: str) -> dict[str, Any]:
     """pytest's closing line: passed, deselected and the suite's own seconds."""
-    found = re.findall(r"(\d+) passed(?:, (\d+) deselected)?[^\n]* in ([\d.]+)s", output)
+    found = re.findall(r"(\d+) passed(?:, \d+ skipped)?(?:, (\d+) deselected)?[^\n]* in "
+                       r"([\d.]+)s", output)
     if not found:
         return {}
     passed, deselected, seconds = found[-1]
@@ -54,7 +55,10 @@ def main() -> None:
                              f"{ci.stderr[-3000:]}")
         dtcc = str(clone / ".ci-venv" / "bin" / "dtcc")
         runs = []
-        for attempt in ("first (compiles the kernels)", "second (numba's cache)"):
+        # The suite has compiled the kernels into the clone's environment by now, so both
+        # runs load them from numba's cache (a first run on a new machine adds about a
+        # minute, and says so).
+        for attempt in ("after .ci/run", "again"):
             out = clone / "runs" / f"quick_cartpole_{len(runs)}"
             seconds, done = _timed([dtcc, "evolve", "examples/quick/cartpole.toml", "--out",
                                     str(out), "--quiet"], clone)

@@ -31,7 +31,7 @@ from dtcc.kinds.team.native.evaluate import NativeTeamEvaluator  # noqa: E402
 from dtcc.kinds.team.team import Agent, Team, load_team  # noqa: E402
 from dtcc.policy import LeafStats  # noqa: E402
 from dtcc.tasks.battlefield import get_task  # noqa: E402
-from tests.kinds.team.test_native_backend import _NEAR, _chain  # noqa: E402
+from tests.kinds.team.test_native_backend import _chain, fighting_plan  # noqa: E402
 
 TINY = """\
 [task]
@@ -91,20 +91,9 @@ def _fighter(team: Team) -> Team:
     """The team with every agent playing the chasing tree, its leaves set to fight."""
     task = team.task
     tree = parse(_chain(), task.signature)
-    plan = {}
     from dtcc.kinds.team.tree import FlatTree
 
-    flat = FlatTree(tree)
-    for f in _NEAR:
-        x = [0.0] * 34
-        x[f] = 1.0
-        plan[flat.leaf(x)] = 13 + f - 26
-    x = [0.0] * 34
-    plan[flat.leaf(x)] = 12
-    x[18] = 0.5
-    plan[flat.leaf(x)] = 4
-    x[7] = 1.0
-    plan[flat.leaf(x)] = 0
+    plan = fighting_plan(FlatTree(tree))
     leaves = {leaf: LeafStats(action) for leaf, action in plan.items()}
     return team.with_agents(tuple(Agent(a.name, tree, leaves) for a in team.agents))
 

@@ -69,12 +69,10 @@ def test_same_team_results(evaluators: Any, which: int) -> None:
     assert a == b
 
 
-def _team(native: bool) -> list[Member]:
-    """The chasing team with Q-values that make each leaf's intended action greedy."""
-    task = get_task("battlefield", 500)
-    tree = parse(_chain(), task.signature)
-    flat = FlatTree(tree)
-    plan = {}
+def fighting_plan(flat: FlatTree) -> dict[int, int]:
+    """Each leaf of the chasing tree → the action that makes the team fight (shared by the
+    evaluator and the CLI backend tests, so both test the same killing team)."""
+    plan: dict[int, int] = {}
     for f in _NEAR:
         x = [0.0] * 34
         x[f] = 1.0
@@ -85,6 +83,15 @@ def _team(native: bool) -> list[Member]:
     plan[flat.leaf(x)] = 4
     x[7] = 1.0
     plan[flat.leaf(x)] = 0
+    return plan
+
+
+def _team(native: bool) -> list[Member]:
+    """The chasing team with Q-values that make each leaf's intended action greedy."""
+    task = get_task("battlefield", 500)
+    tree = parse(_chain(), task.signature)
+    flat = FlatTree(tree)
+    plan = fighting_plan(flat)
     out: list[Member] = []
     for _ in range(12):
         q = [[-1.0] * 21 for _ in range(flat.n_leaves)]

@@ -6,7 +6,8 @@ Clones the current commit into a temporary folder (no files of this checkout com
 runs its ``.ci/run`` (a new virtual environment, a non-editable install, ruff, mypy and the
 README's test command) and then, in that environment, the quick start as a new user types
 it from the clone: ``dtcc evolve examples/quick/cartpole.toml`` twice (the suite has already
-compiled the native kernels, so both load them from numba's cache). The README's install
+compiled the native kernels, so both load them from numba's cache), then once more with an
+empty numba cache (a new machine's first run, kernel compile included). The README's install
 and quick-start times are these numbers; the load average says how shared the 2 cores were.
 """
 
@@ -55,20 +56,24 @@ def main() -> None:
                              f"{ci.stderr[-3000:]}")
         dtcc = str(clone / ".ci-venv" / "bin" / "dtcc")
         runs = []
-        # The suite has compiled the kernels into the clone's environment by now, so both
-        # runs load them from numba's cache (a first run on a new machine adds about a
-        # minute, and says so).
-        for attempt in ("after .ci/run", "again"):
+        # The suite has compiled the kernels into the clone's environment by now, so the
+        # first two runs load them from numba's cache; the third points numba at an empty
+        # cache folder: what the very first run on a new machine costs, compile included.
+        empty = Path(tmp) / "empty-numba-cache"
+        attempts = [("after .ci/run", None), ("again", None),
+                    ("first ever (empty numba cache)",
+                     {**os.environ, "NUMBA_CACHE_DIR": str(empty)})]
+        for attempt, env in attempts:
             out = clone / "runs" / f"quick_cartpole_{len(runs)}"
             seconds, done = _timed([dtcc, "evolve", "examples/quick/cartpole.toml", "--out",
-                                    str(out), "--quiet"], clone)
+                                    str(out), "--quiet"], clone, env)
             if done.returncode != 0:
                 raise SystemExit(f"quick start failed:\n{done.stderr[-2000:]}")
             runs.append({"run": attempt, "seconds": round(seconds, 1)})
     save("fresh_clone.json", {"ci_seconds": round(ci_seconds, 1), **_suite_figures(ci.stdout),
                               "quick_start": runs}, args.write)
     print(f"fresh_clone ci={ci_seconds:.0f}s quick_start={runs[0]['seconds']}s/"
-          f"{runs[1]['seconds']}s")
+          f"{runs[1]['seconds']}s first_ever={runs[2]['seconds']}s")
 
 
 if __name__ == "__main__":

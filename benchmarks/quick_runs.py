@@ -82,7 +82,7 @@ def main(argv: list[str] | None = None) -> None:
         for seed in args.seeds:
             rows.append(run_seed(args.config, seed, args.workers, Path(tmp) / f"s{seed}"))
             print(json.dumps(rows[-1]), flush=True)
-    summary = summarise(args.config, rows)
+    summary = {**summarise(args.config, rows), "config_text": args.config.read_text()}
     save(results_name(args.config), summary, args.write)
     print(f"{summary['env']} {summary['grammar']}: test {summary['test_mean_over_seeds']:.2f}"
           f" ± {summary['test_std_over_seeds']:.2f} over {len(rows)} seeds, "

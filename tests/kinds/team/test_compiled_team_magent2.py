@@ -27,7 +27,6 @@ count stays 12 (``test_emit.py`` checks the compiled features for any counts).
 from __future__ import annotations
 
 import json
-import re
 import shutil
 import struct
 import subprocess
@@ -45,15 +44,12 @@ pytest.importorskip("magent2")
 from magent2.environments import battlefield_v5  # noqa: E402
 
 from dtcc.cli import main  # noqa: E402
-from dtcc.ir.nodes import Action, Leaf  # noqa: E402
-from dtcc.ir.parse import parse  # noqa: E402
-from dtcc.ir.walk import leaves  # noqa: E402
 from dtcc.kinds.team.evaluate import TeamEvaluator  # noqa: E402
 from dtcc.kinds.team.iql import IQLParams  # noqa: E402
-from dtcc.kinds.team.team import Agent, Team, load_team  # noqa: E402
+from dtcc.kinds.team.reference import rule_team  # noqa: E402
+from dtcc.kinds.team.team import load_team  # noqa: E402
 from dtcc.kinds.team.testing import Counting  # noqa: E402
-from dtcc.policy import LeafStats  # noqa: E402
-from dtcc.tasks.battlefield import BATTLEFIELD_ENV, get_task  # noqa: E402
+from dtcc.tasks.battlefield import BATTLEFIELD_ENV  # noqa: E402
 
 THESIS = {"map_size": 80, "minimap_mode": True, "step_reward": -0.005, "dead_penalty": -0.1,
           "attack_penalty": -0.1, "attack_opponent_reward": 0.9, "extra_features": False}
@@ -66,62 +62,14 @@ SEED, EPISODES, CYCLES = 4, 4, 500
 GCC = ("gcc", "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic")
 
 
-# --- the team: a hand-written rule that fights, as an evolved team file stores it --------
-
-_ATTACK = tuple((26 + j, 13 + j) for j in range(8))
-"""Enemy in neighbour j (Table 6.1's f26-f33) -> attack that neighbour (actions 13-20)."""
-_IN_VIEW = ((23, 5), (22, 2), (25, 10), (24, 7))
-"""Enemies in view left / above / below / right (f23, f22, f25, f24) -> move 1 that way."""
-_GLOBAL = ((18, 5), (17, 2), (21, 10), (20, 7))
-"""Enemies' minimap share left / above / below / right (f18, f17, f21, f20) -> move 1."""
-_CROWDED = (14, 0.2, 10)
-"""A fifth of the other blues in the agent's own minimap bin (f14) -> move 1 below."""
-
-
-def _chain(rules: list[tuple[int, float, int]], default: int) -> str:
-    """``if x[f] < t then <the rest> else action(a)``, one rule after the other."""
-    if not rules:
-        return f"action({default})"
-    (f, t, a), rest = rules[0], rules[1:]
-    return f"if x[{f}] < {t} then {_chain(rest, default)} else action({a})"
-
-
-def _rule(k: int) -> str:
-    """Agent ``k``'s rule (Table 6.4's thresholds); odd agents chase above and below first.
-
-    Both live counts matter: one enemy in view out of 12 live is under 0.1, out of 10 it
-    is not; the own-bin ally share depends on removing the agent itself (1/allies).
-    """
-    view = list(_IN_VIEW) if k % 2 == 0 else [_IN_VIEW[i] for i in (1, 2, 0, 3)]
-    rules = ([(f, 0.5, a) for f, a in _ATTACK] + [(f, 0.1, a) for f, a in view]
-             + [_CROWDED] + [(f, 0.1, a) for f, a in _GLOBAL])
-    return _chain(rules, 6)
-
-
-def _action(leaf: Leaf) -> int:
-    assert isinstance(leaf.output, Action)
-    return leaf.output.k
-
-
-def _team(max_cycles: int) -> Team:
-    """Each agent's tree with learned leaves whose recorded actions are the rule's."""
-    task = get_task("battlefield", max_cycles)
-    agents = []
-    for k, name in enumerate(task.team):
-        text = _rule(k)
-        fixed = parse(text, task.signature)
-        tree = parse(re.sub(r"action\(\d+\)", "leaf", text), task.signature)
-        table = {leaf.id: LeafStats(_action(ruled))
-                 for leaf, ruled in zip(leaves(tree), leaves(fixed), strict=True)}
-        agents.append(Agent(name, tree, table))
-    return Team(task, tuple(agents))
+# --- the team: dtcc's hand-written rule that fights (dtcc.kinds.team.reference) -------
 
 
 @pytest.fixture(scope="module")
 def team_file(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """The fighting team as ``fighters.team.json``."""
     path = tmp_path_factory.mktemp("compiled_team") / "fighters.team.json"
-    _team(CYCLES).save(path)
+    rule_team(CYCLES).save(path)
     return path
 
 

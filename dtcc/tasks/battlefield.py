@@ -107,8 +107,9 @@ TASKS: Final[dict[str, Callable[[int], MultiAgentTask]]] = {"battlefield": _batt
 
 
 MAX_CYCLES: Final = 100_000
-"""Steps of one episode at most (the thesis: 500): an episode's random draws are made for
-every step up front (about 0.2 kB a step for 12 against 12), so ``max_cycles`` bounds memory."""
+"""Steps of one episode at most (the thesis: 500). Its draws are held a chunk of steps at a
+time (``dtcc.kinds.team.draws``), but the stream is drawn through to the time limit (36
+numbers a step for 12 against 12) before the episode starts, so this bounds that time."""
 
 
 def get_task(name: str, max_cycles: int = 500) -> MultiAgentTask:

@@ -6,9 +6,11 @@ the previous transition from that leaf and chooses (or, testing, takes the greed
 opponents act uniformly at random. An agent without a tree (an unmappable genotype, or the
 random baseline) acts at random too.
 
-Randomness: every uniform an episode uses is drawn up front from its Generator, in a fixed
-order (exploration uniforms, random actions of the team, the opponents' actions), so an
-episode is a function of its seed alone, whichever process runs it.
+Randomness: every uniform an episode uses comes from its Generator in a fixed order
+(exploration uniforms, random actions of the team, the opponents' actions, each block for
+every step up to the time limit), so an episode is a function of its seed alone, whichever
+process runs it; :class:`~dtcc.kinds.team.draws.EpisodeDraws` holds them a chunk of steps at
+a time, so memory follows the episode, not its time limit.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from dtcc.kinds.team.draws import EpisodeDraws
 from dtcc.kinds.team.iql import Learner
 from dtcc.kinds.team.tree import FlatTree
 from dtcc.tasks.battlefield import MultiAgentTask
@@ -68,23 +71,25 @@ def run_episode(env: Any, task: MultiAgentTask, team: Sequence[Member], seed: in
     episode's end (time limit: bootstrapped from the last observation), or at its death
     (the reward alone: nothing follows).
     """
-    size = (task.max_cycles + 1, len(task.team))
-    explore = rng.random(size).tolist()
-    wander = rng.integers(task.n_actions, size=size).tolist()
-    foes = rng.integers(task.n_foe_actions, size=(size[0], len(task.opponents))).tolist()
+    draws = EpisodeDraws.of(rng, task)
+    explore, wander, foes = _rows(draws)
     obs, _ = env.reset(seed=seed)
     alive, enemies = set(range(len(task.team))), set(task.opponents)
     returns = [0.0] * len(task.team)
     pending: Pending = {}
     kills = steps = agent_steps = 0
     while env.agents and steps <= task.max_cycles:
+        if steps == draws.stop:
+            draws.advance()
+            explore, wander, foes = _rows(draws)
+        row = steps - draws.start
         live = [i for i in sorted(alive) if task.team[i] in obs]
         leaves = _leaves(task, team, obs, live, len(alive), len(enemies))
         actions = {task.team[i]: _act(team[i], leaf, pending.pop(i, None), learn,
-                                      explore[steps][i], wander[steps][i])
+                                      explore[row][i], wander[row][i])
                    for i, leaf in zip(live, leaves, strict=True)}
         chosen = {i: actions[task.team[i]] for i in live}
-        actions.update({name: foes[steps][k] for k, name in enumerate(task.opponents)
+        actions.update({name: foes[row][k] for k, name in enumerate(task.opponents)
                         if name in enemies})
         agent_steps += len(actions)
         obs, rewards, terminated, _, _ = env.step(actions)
@@ -106,6 +111,11 @@ def run_episode(env: Any, task: MultiAgentTask, team: Sequence[Member], seed: in
     if learn and pending:
         _bootstrap(task, team, obs, pending, len(alive), len(enemies))
     return EpisodeResult(tuple(returns), kills, not enemies, steps, agent_steps)
+
+
+def _rows(draws: EpisodeDraws) -> tuple[list[Any], list[Any], list[Any]]:
+    """The held rows as lists (indexing a list per agent is what the step loop does)."""
+    return draws.explore.rows.tolist(), draws.wander.rows.tolist(), draws.foes.rows.tolist()
 
 
 def _leaves(task: MultiAgentTask, team: Sequence[Member], obs: dict[str, Any],

@@ -1,7 +1,8 @@
 """The native team evaluator: :class:`TeamEvaluator`'s results from one numba call.
 
 Same job, same result, same numbers: the episode seeds and every uniform are drawn here
-from each episode's numpy Generator in ``run_episode``'s order, the leaf tables start from
+from each episode's numpy Generator in ``run_episode``'s order (``EpisodeDraws``, a chunk of
+steps at a time, for :data:`BATCH` episodes at once), the leaf tables start from
 the same ``Learner.create`` draws, and ``dtcc.kinds.team.native.kernel.team_episodes``
 plays all the episodes (``tests/kinds/team/test_native_backend.py`` asserts equality with
 the PettingZoo path). Only Battlefield with the thesis' environment arguments has a native
@@ -14,13 +15,14 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Final
 
 import numpy as np
 from numpy.typing import NDArray
 
 from dtcc.ir.nodes import Tree
 from dtcc.ir.treecache import TreeCache
+from dtcc.kinds.team.draws import EpisodeDraws
 from dtcc.kinds.team.episode import EpisodeResult, Member
 from dtcc.kinds.team.evaluate import TeamEvaluator
 from dtcc.kinds.team.iql import IQLParams, Learner
@@ -32,7 +34,11 @@ from dtcc.rl.native.lower import lower
 from dtcc.tasks.battlefield import get_task
 from dtcc.tasks.battlefield_features import BIN
 
-__all__ = ["NativeMember", "NativeTeamEvaluator", "native_supported"]
+__all__ = ["BATCH", "NativeMember", "NativeTeamEvaluator", "native_supported"]
+
+BATCH: Final = 32
+"""Episodes whose draws are held at once (a chunk of steps each): about 4.5 MB for 12 against
+12, whatever the episodes' number and time limit."""
 
 
 @dataclass(slots=True)
@@ -43,13 +49,28 @@ class NativeMember(Member):
 
 
 @dataclass(frozen=True)
-class _Draws:
-    """Every episode's seed and uniforms, drawn as ``run_episode`` draws them."""
+class _Batch:
+    """Some episodes' seeds and held draws, as the kernel reads them (``[episode, row, k]``).
+
+    ``carry`` and ``pend_*`` keep the kernel's place in an episode whose rows ran out.
+    """
 
     seeds: NDArray[np.int64]
+    draws: list[EpisodeDraws]
     explore: NDArray[np.float64]
     wander: NDArray[np.int64]
     foes: NDArray[np.int64]
+    first: NDArray[np.int64]
+    carry: NDArray[np.int64]
+    pend: tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]]
+
+    def refill(self, e: int) -> None:
+        """Hold episode ``e``'s next chunk of draws."""
+        d = self.draws[e]
+        d.advance()
+        n = len(d.explore.rows)
+        self.explore[e, :n], self.wander[e, :n] = d.explore.rows, d.wander.rows
+        self.foes[e, :n], self.first[e] = d.foes.rows, d.start
 
 
 class NativeTeamEvaluator(TeamEvaluator):
@@ -86,47 +107,65 @@ class NativeTeamEvaluator(TeamEvaluator):
         if any(m.tree is not None and not (isinstance(m, NativeMember) and m.ir is not None)
                for m in team):
             return super().play(team, seeds, episodes, learn)
-        return self._play(team, self._draws(seeds, episodes), learn)
-
-    def _draws(self, seeds: np.random.SeedSequence, episodes: int) -> _Draws:
-        task = self.task
-        size = (task.max_cycles + 1, len(task.team))
-        out = ([], [], [], [])  # type: tuple[list[Any], list[Any], list[Any], list[Any]]
-        for child in seeds.spawn(episodes):
-            rng = np.random.default_rng(child)
-            out[0].append(int(rng.integers(2**31)))
-            out[1].append(rng.random(size))
-            out[2].append(rng.integers(task.n_actions, size=size))
-            out[3].append(rng.integers(task.n_foe_actions,
-                                       size=(size[0], len(task.opponents))))
-        return _Draws(np.array(out[0], dtype=np.int64), np.array(out[1]),
-                      np.array(out[2], dtype=np.int64), np.array(out[3], dtype=np.int64))
-
-    def _play(self, team: Sequence[Member], draws: _Draws, learn: bool) -> list[EpisodeResult]:
         trees = _pack([m.ir if isinstance(m, NativeMember) else None for m in team])
-        q, visits, eps = _tables(team, self.task.n_actions)
-        seen = np.zeros(q.shape[:2], np.int64)
-        n = len(draws.seeds)
-        returns = np.zeros((n, len(team)))
+        tables = _tables(team, self.task.n_actions)
+        seen = np.zeros(tables[0].shape[:2], np.int64)
+        out: list[EpisodeResult] = []
+        while len(out) < episodes:
+            batch = self._batch(seeds.spawn(min(BATCH, episodes - len(out))), len(team))
+            out += self._play(batch, trees, tables, seen, learn)
+        self._finish(team, tables, seen, learn)
+        return out
+
+    def _batch(self, children: Sequence[np.random.SeedSequence], n_team: int) -> _Batch:
+        """The children's episode seeds and first chunks, drawn as ``run_episode`` does."""
+        seeds, draws = [], []
+        for child in children:
+            rng = np.random.default_rng(child)
+            seeds.append(int(rng.integers(2**31)))
+            draws.append(EpisodeDraws.of(rng, self.task))
+        pend = (np.full(n_team, -1, np.int64), np.zeros(n_team, np.int64), np.zeros(n_team))
+        return _Batch(np.array(seeds, np.int64), draws,
+                      np.stack([d.explore.rows for d in draws]),
+                      np.stack([d.wander.rows for d in draws]).astype(np.int64, copy=False),
+                      np.stack([d.foes.rows for d in draws]).astype(np.int64, copy=False),
+                      np.zeros(len(draws), np.int64), np.zeros(6, np.int64), pend)
+
+    def _play(self, batch: _Batch, trees: tuple[Any, ...], tables: tuple[Any, Any, Any],
+              seen: Any, learn: bool) -> list[EpisodeResult]:
+        """The batch's episodes, refilling an episode's draws whenever the kernel asks."""
+        n = len(batch.seeds)
+        returns = np.zeros((n, len(batch.pend[0])))
         kills, steps, work = (np.zeros(n, np.int64) for _ in range(3))
         completed = np.zeros(n, np.bool_)
         s, p = self.engine.s, self.params
-        team_episodes(
-            s["cell"], s["start_cell"], s["ag"], s["hp"], s["reward"], s["misc"], s["start"],
-            s["numbers"], s["moves"], s["attacks"], s["order"], s["acts"], s["mask"],
-            s["maps"], s["counts"], s["sums"], s["occ"], *trees, q, visits, eps,
-            np.array([p.discount, p.epsilon_decay, p.epsilon_min]), seen, draws.seeds,
-            draws.explore, draws.wander, draws.foes, learn,
-            int(self.engine.rules.wrapper_first_step), self.task.max_cycles,
-            self.engine.layout.group_size(0), BIN, returns, kills, completed, steps, work)
+        e = 0
+        while True:
+            e = team_episodes(
+                s["cell"], s["start_cell"], s["ag"], s["hp"], s["reward"], s["misc"],
+                s["start"], s["numbers"], s["moves"], s["attacks"], s["order"], s["acts"],
+                s["mask"], s["maps"], s["counts"], s["sums"], s["occ"], *trees, *tables,
+                np.array([p.discount, p.epsilon_decay, p.epsilon_min]), seen, batch.seeds,
+                batch.explore, batch.wander, batch.foes, batch.first, e, batch.carry,
+                *batch.pend, learn, int(self.engine.rules.wrapper_first_step),
+                self.task.max_cycles, self.engine.layout.group_size(0), BIN, returns, kills,
+                completed, steps, work)
+            if e == n:
+                break
+            batch.refill(e)
+        return [EpisodeResult(tuple(returns[k].tolist()), int(kills[k]), bool(completed[k]),
+                              int(steps[k]), int(work[k])) for k in range(n)]
+
+    def _finish(self, team: Sequence[Member], tables: tuple[Any, Any, Any], seen: Any,
+                learn: bool) -> None:
+        """Hand the learned tables, or the greedy decisions' counts, to the learners."""
+        q, visits, eps = tables
         if learn:
             _write_back(team, q, visits, eps)
         else:
             for k, m in enumerate(team):
                 if m.learner is not None:
                     m.learner.tally(seen[k, :len(m.learner.q)].tolist())
-        return [EpisodeResult(tuple(returns[e].tolist()), int(kills[e]), bool(completed[e]),
-                              int(steps[e]), int(work[e])) for e in range(n)]
 
 
 def _pack(trees: Sequence[Tree | None]) -> tuple[Any, ...]:

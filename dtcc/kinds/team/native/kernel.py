@@ -1,6 +1,6 @@
 """A team evaluation in one numba call: engine, features, trees, IQL leaves, red's actions.
 
-This is ``dtcc.kinds.team.episode.run_episode`` line for line over all ``n_e`` episodes,
+This is ``dtcc.kinds.team.episode.run_episode`` line for line over ``n_e`` episodes,
 with the environment stepped by ``dtcc.kinds.team.native.engine`` (the same game as
 magent2's, proved by the lockstep test), the 34 features computed from its state (bit for
 bit the feature stage's), each agent's tree walked from its lowered arrays
@@ -8,7 +8,10 @@ bit the feature stage's), each agent's tree walked from its lowered arrays
 (same operations, same order). Every uniform an episode uses is drawn by the caller from
 the episode's numpy Generator exactly as ``run_episode`` draws it (episode seed, exploration
 uniforms, the team's random actions, the opponents' actions), so for one seed both backends
-take the same actions and learn the same numbers.
+take the same actions and learn the same numbers. The caller holds those draws a chunk of
+steps at a time (``dtcc.kinds.team.draws``): the kernel stops at an episode that has used
+its rows, keeping the episode's counters and pending transitions in arrays, and the caller
+calls it again with the next rows, so memory follows the episodes, not their time limit.
 
 Team agent ``i`` is engine agent ``team_base + i``; opponent ``k`` is engine agent ``k``.
 """
@@ -76,36 +79,46 @@ def team_episodes(s_cell: Any, s_start_cell: Any, s_ag: Any, s_hp: Any, s_reward
                   s_sums: Any, s_occ: Any, roots: Any, spans: Any, nodes: Any, values: Any,
                   code: Any, consts: Any, stack: Any, treed: Any, q: Any, visits: Any,
                   eps: Any, iql: Any, seen: Any, seeds: Any, explore: Any, wander: Any,
-                  foes: Any, learn: bool, quirk: int, max_cycles: int, team_base: int, width: float,
-                  returns: Any, kills: Any, completed: Any, steps: Any,
-                  agent_steps: Any) -> None:
-    """Play ``len(seeds)`` episodes; per-episode figures into the last five arrays.
+                  foes: Any, first: Any, e0: int, carry: Any, pend_leaf: Any, pend_act: Any,
+                  pend_rew: Any, learn: bool, quirk: int, max_cycles: int, team_base: int,
+                  width: float, returns: Any, kills: Any, completed: Any, steps: Any,
+                  agent_steps: Any) -> int:
+    """Play episodes ``e0`` on; per-episode figures into the last five arrays.
 
     ``iql`` is (discount, ε decay, ε floor); ``q``, ``visits``, ``eps`` are the team's leaf
     tables ``[agent, leaf, action]``, updated in place when ``learn``; ``seen[agent, leaf]``
-    counts the greedy decisions when not (``Learner.greedy``'s calls).
+    counts the greedy decisions when not (``Learner.greedy``'s calls). Row ``r`` of episode
+    ``e``'s draws is its step ``first[e] + r``. Returns ``len(seeds)`` when every episode is
+    played, else the episode that ran out of rows: its step, kills, agent-steps, live allies
+    and enemies are in ``carry[:5]``, ``carry[5] = 1`` (continue it, do not reset), its
+    pending transitions in ``pend_*``.
     """
     n_team, n_foe = treed.shape[0], team_base
     x = np.zeros(34)
     leaf_now = np.full(n_team, -1, np.int64)
     chosen = np.zeros(n_team, np.int64)
     live = np.zeros(n_team, np.bool_)
-    pend_leaf = np.full(n_team, -1, np.int64)
-    pend_act = np.zeros(n_team, np.int64)
-    pend_rew = np.zeros(n_team)
     foe_live = np.zeros(n_foe, np.bool_)
     todo = np.zeros(s_ag.shape[0], np.int64)
     discount, decay, floor = iql[0], iql[1], iql[2]
-    for e in range(seeds.shape[0]):
-        reset(s_cell, s_ag, s_hp, s_reward, s_misc, s_start_cell, s_start, s_numbers,
-              minstd_state(seeds[e]), quirk)
-        allies, enemies = n_team, n_foe
-        pend_leaf[:] = -1
-        t = kill_ct = work = 0
-        for i in range(n_team):
-            returns[e, i] = 0.0
+    for e in range(e0, seeds.shape[0]):
+        if carry[5] == 0:
+            reset(s_cell, s_ag, s_hp, s_reward, s_misc, s_start_cell, s_start, s_numbers,
+                  minstd_state(seeds[e]), quirk)
+            carry[0], carry[1], carry[2], carry[3], carry[4] = 0, 0, 0, n_team, n_foe
+            pend_leaf[:] = -1
+            for i in range(n_team):
+                returns[e, i] = 0.0
+        carry[5] = 0
+        t, kill_ct, work, allies, enemies = carry[0], carry[1], carry[2], carry[3], carry[4]
         done = False
         while not done and t < max_cycles:
+            row = t - first[e]
+            if row >= explore.shape[1]:
+                carry[0], carry[1], carry[2], carry[3], carry[4] = t, kill_ct, work, allies, \
+                    enemies
+                carry[5] = 1
+                return e
             any_tree = False
             for i in range(n_team):
                 a = team_base + i
@@ -126,7 +139,7 @@ def team_episodes(s_cell: Any, s_start_cell: Any, s_ag: Any, s_hp: Any, s_reward
                                         stack)
                 leaf = leaf_now[i]
                 if leaf < 0:
-                    act = wander[e, t, i]
+                    act = wander[e, row, i]
                 elif not learn:
                     act = _greedy(q, i, leaf)
                     seen[i, leaf] += 1
@@ -136,7 +149,8 @@ def team_episodes(s_cell: Any, s_start_cell: Any, s_ag: Any, s_hp: Any, s_reward
                                 discount)
                     current = eps[i, leaf]
                     eps[i, leaf] = max(current * decay, floor)
-                    act = wander[e, t, i] if explore[e, t, i] < current else _greedy(q, i, leaf)
+                    act = wander[e, row, i] if explore[e, row, i] < current \
+                        else _greedy(q, i, leaf)
                 pend_leaf[i] = -1
                 chosen[i] = act
                 todo[a] = act
@@ -144,7 +158,7 @@ def team_episodes(s_cell: Any, s_start_cell: Any, s_ag: Any, s_hp: Any, s_reward
             for k in range(n_foe):
                 foe_live[k] = s_ag[k, LISTED] != 0 and s_ag[k, DEAD] == 0
                 if foe_live[k]:
-                    todo[k] = foes[e, t, k]
+                    todo[k] = foes[e, row, k]
                     n_live_foes += 1
             for i in range(n_team):
                 work += live[i]
@@ -174,6 +188,7 @@ def team_episodes(s_cell: Any, s_start_cell: Any, s_ag: Any, s_hp: Any, s_reward
                        pend_leaf, pend_act, pend_rew, allies, enemies, team_base, width,
                        discount, x)
         kills[e], completed[e], steps[e], agent_steps[e] = kill_ct, enemies == 0, t, work
+    return seeds.shape[0]
 
 
 @njit(cache=True)

@@ -27,7 +27,7 @@ from dtcc.errors import ConfigError
 from dtcc.ge import GEParams
 from dtcc.rl import QParams
 from dtcc.rl.coevo_params import CoevoParams
-from dtcc.validate import check_choice, check_int, check_number
+from dtcc.validate import check_choice, check_episodes, check_int, check_number
 
 __all__ = [
     "CoevoParams",
@@ -95,7 +95,7 @@ class FitnessConfig:
     ``np.random`` with the run seed at each fitness call)."""
 
     def __post_init__(self) -> None:
-        check_int("fitness.episodes", self.episodes, low=1)
+        check_episodes("fitness.episodes", self.episodes)
         check_int("fitness.early_stopping", self.early_stopping, low=0)
         check_choice("fitness.early_stopping_score", self.early_stopping_score,
                      ("all", "window"))
@@ -114,7 +114,7 @@ class TestConfig:
     """Standard deviation of Gaussian noise added to every observation (Figures 3.13–3.15)."""
 
     def __post_init__(self) -> None:
-        check_int("test.episodes", self.episodes, low=1)
+        check_episodes("test.episodes", self.episodes)
         check_number("test.noise", self.noise, low=0.0)
 
 

@@ -13,8 +13,8 @@ from collections.abc import Collection
 
 from dtcc.errors import ConfigError, DtccError
 
-__all__ = ["MAX_CODONS", "check_choice", "check_codons", "check_int", "check_number",
-           "check_probability"]
+__all__ = ["MAX_CODONS", "MAX_EPISODES", "check_choice", "check_codons", "check_episodes",
+           "check_int", "check_number", "check_probability"]
 
 _MAX_INT = 2**62
 """No setting needs a larger integer; anything bigger is a typo or an attack on memory."""
@@ -22,6 +22,11 @@ _MAX_INT = 2**62
 MAX_CODONS = 2**26
 """Codons in one population (``n_p × genotype_length``): 64 Mi, 512 MiB as int64, about a
 thousand times the thesis' largest setting; the search holds a few such arrays at once."""
+
+MAX_EPISODES = 100_000
+"""Episodes one evaluation or test plays: a thousand times the thesis' 100 test episodes.
+Every episode's seed and figures are kept until the end (a team's are about 1 kB), so a
+typo of a few more digits would ask for gigabytes before the first episode."""
 
 
 def check_int(where: str, value: object, low: int | None = None, high: int | None = None,
@@ -96,3 +101,12 @@ def check_codons(section: str, n_p: int, genotype_length: int,
                     f"{_short(n_p)} genotypes of {_short(genotype_length)} codons is "
                     f"{total:.3g} codons ({8 * total / 2**30:.3g} GiB); the limit is "
                     f"{MAX_CODONS} codons per population (512 MiB)")
+
+
+def check_episodes(where: str, value: object, error: type[DtccError] = ConfigError) -> int:
+    """``value`` as a number of episodes: at least 1, at most :data:`MAX_EPISODES`."""
+    episodes = check_int(where, value, low=1, error=error)
+    if episodes > MAX_EPISODES:
+        raise error(where, f"{_short(episodes)} episodes; the limit is {MAX_EPISODES} (every "
+                           "episode's seed and figures are kept until the end)")
+    return episodes

@@ -14,7 +14,7 @@ import typer
 from dtcc.artifacts import check_output
 from dtcc.errors import ConfigError
 from dtcc.kinds.registry import SimplifyRequest, kind_for_artifact
-from dtcc.validate import check_int
+from dtcc.validate import check_episodes, check_int
 
 __all__ = ["register"]
 
@@ -46,7 +46,7 @@ def _simplify(
     A tabular policy has no environment to count visits in: it gets the proven passes only
     (which keep every decision, so its held-out scores stay exact); --data scores it.
     """
-    check_int("--episodes", episodes, 1)
+    check_episodes("--episodes", episodes)
     check_int("--seed", seed, 0)
     policy_path, mode = _mode(policy_path, list(ctx.args), rounded)
     check_output(out, force=force, inputs=(policy_path,))

@@ -12,6 +12,7 @@ import typer
 
 from dtcc.kinds.registry import TestRequest, kind_for_artifact
 from dtcc.tasks.imports import allow_imports
+from dtcc.validate import check_episodes
 
 __all__ = ["register"]
 
@@ -57,6 +58,7 @@ def _test(
     A team file (``*.team.json``) gets Table 6.5's figures over the test episodes. Every kind
     reports ``mean``, ``std``, ``episodes`` and ``seed`` under ``--json``, plus its own.
     """
+    check_episodes("--episodes", episodes)
     allow_imports(allow_import)
     kind, artifact = kind_for_artifact(policy_path)
     kind.test(artifact, TestRequest(episodes, seed, as_json, baseline, noise, horizon, plot,

@@ -27,7 +27,7 @@ from dtcc.errors import ConfigError
 from dtcc.ge import GEParams
 from dtcc.kinds.team.iql import IQLParams
 from dtcc.tasks.battlefield import MAX_CYCLES
-from dtcc.validate import check_choice, check_int
+from dtcc.validate import check_choice, check_episodes, check_int
 
 __all__ = ["BACKENDS", "TABLE_6_3", "FitnessSettings", "TaskSettings", "TeamConfig",
            "TeamSettings", "TestSettings", "dump_toml", "fingerprint", "from_dict",
@@ -64,7 +64,7 @@ class TeamSettings:
     """Co-evolution: copy a random population's best into the others once per generation."""
 
     def __post_init__(self) -> None:
-        check_int("team.episodes", self.episodes, low=1)
+        check_episodes("team.episodes", self.episodes)
 
 
 @dataclass(frozen=True)
@@ -90,7 +90,7 @@ class TestSettings:
     """Steps of a test episode (Table 6.5: 500, whatever training used)."""
 
     def __post_init__(self) -> None:
-        check_int("test.episodes", self.episodes, low=1)
+        check_episodes("test.episodes", self.episodes)
         check_int("test.max_cycles", self.max_cycles, low=1, high=MAX_CYCLES)
 
 

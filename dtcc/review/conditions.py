@@ -2,9 +2,11 @@
 
 An assumption is a condition of the policy DSL over the task's input names or ``x[i]``
 (``theta > 0.1``, ``x[0] + x[1] < 1``), parsed by the same Lark grammar as the policies,
-never evaluated as code. An expectation is ``NAME OP VALUE`` about the policy's answer:
-``action == push_right`` or ``action != 0`` for discrete actions and classes (``class`` is
-a synonym), ``force > 0`` for a continuous component, ``value <= 2.5`` for a regression.
+never evaluated as code; the parser sees it inside a one-split tree, so its complaints are
+told about the text the user typed (column, ``^``), never about that wrapping. An
+expectation is ``NAME OP VALUE`` about the policy's answer: ``action == push_right`` or
+``action != 0`` for discrete actions and classes (``class`` is a synonym), ``force > 0`` for
+a continuous component, ``value <= 2.5`` for a regression.
 """
 
 from __future__ import annotations
@@ -13,8 +15,8 @@ import re
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from dtcc.errors import DtccError
-from dtcc.ir.nodes import Action, Compare, Leaf, Slot, Split, Value
+from dtcc.errors import DtccError, IRError
+from dtcc.ir.nodes import Action, Compare, Leaf, Slot, Split, Tree, Value
 from dtcc.ir.parse import parse
 from dtcc.ir.program import Program, Signature
 from dtcc.ir.semantics import COMPARISONS
@@ -23,6 +25,10 @@ __all__ = ["Expectation", "parse_assumption", "parse_expectation"]
 
 _EXPECT = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(==|!=|<=|>=|<|>)\s*(\S+)\s*$")
 _LABELS = ("action", "class", "label", "output")
+_WRAP = ("if ", " then action(0) else action(1)")
+"""What an assumption is parsed inside: the policy grammar's one place for a condition."""
+_KEYWORDS = re.compile(r"\b(if|then|else)\b")
+_LOCATION = re.compile(r"^(\d+):(\d+)$")
 
 
 def parse_assumption(text: str, program: Program) -> Compare:
@@ -32,13 +38,47 @@ def parse_assumption(text: str, program: Program) -> Compare:
         DtccError: the text is not one condition over the task's inputs.
     """
     names = tuple(spec.name for spec in program.inputs)
+    if _KEYWORDS.search(text):
+        raise DtccError("--assume", f"{text!r}: write one condition, e.g. 'theta > 0.1', "
+                                    "without if/then/else")
     try:
-        tree = parse(f"if {text} then action(0) else action(1)", Signature(names, "discrete", 2))
-    except DtccError as exc:
-        raise DtccError("--assume", f"{text!r}: {exc}") from None
-    if not isinstance(tree, Split) or not isinstance(tree.then, Leaf):
+        tree = parse(_WRAP[0] + text + _WRAP[1], Signature(names, "discrete", 2))
+    except IRError as exc:
+        raise _told_about(text, exc) from None
+    if not isinstance(tree, Split) or _answer(tree.then) != 0 or _answer(tree.other) != 1:
         raise DtccError("--assume", f"{text!r} is not one condition")
     return tree.test
+
+
+def _answer(tree: Tree) -> int | None:
+    """The action of a leaf that names one (the wrapping's two leaves), else None."""
+    if isinstance(tree, Leaf) and isinstance(tree.output, Action):
+        return tree.output.k
+    return None
+
+
+def _told_about(text: str, exc: IRError) -> DtccError:
+    """The parser's complaint about the wrapped text, as one about ``text`` itself.
+
+    A position past ``text`` is in the wrapping: the condition ended too early, so what
+    the parser found there is "the end", and a ``then`` it expected means the condition
+    could have ended.
+    """
+    what = exc.what.rsplit(' near "', 1)[0].replace("'then'", "the end")
+    found = _LOCATION.match(exc.where)
+    if found is None:
+        return DtccError("--assume", f"{text!r}: {what}")
+    wrapped = _WRAP[0] + text + _WRAP[1]
+    line_start = 0
+    for _ in range(int(found.group(1)) - 1):
+        line_start = wrapped.index("\n", line_start) + 1
+    at = line_start + int(found.group(2)) - 1 - len(_WRAP[0])
+    if at >= len(text):
+        at = len(text)
+        what = re.sub(r", found '[^']*'$", ", found the end", what)
+    flat = text.translate(str.maketrans("\n\r\t", "   "))
+    return DtccError("--assume", f'{text!r}: column {at + 1}: {what} near '
+                                 f'"{flat[:at]}^{flat[at:]}"')
 
 
 @dataclass(frozen=True)

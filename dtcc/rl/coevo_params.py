@@ -7,7 +7,12 @@ from dataclasses import dataclass
 from dtcc.errors import ConfigError
 from dtcc.validate import check_int, check_number
 
-__all__ = ["CoevoParams"]
+__all__ = ["MAX_COEVO", "CoevoParams"]
+
+MAX_COEVO = 100_000
+"""Largest action-set population, slot count or pair count: 500 times Table 4.2's
+settings. Every pair of a generation is a job held at once, and every set a row of an
+array, so a typo of a few digits would ask for gigabytes before the first evaluation."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -33,7 +38,7 @@ class CoevoParams:
 
     def __post_init__(self) -> None:
         for name in ("n_actions", "population", "selection", "n_pairs"):
-            check_int(f"coevo.{name}", getattr(self, name), low=1)
+            check_int(f"coevo.{name}", getattr(self, name), low=1, high=MAX_COEVO)
         if self.selection > self.population:
             raise ConfigError("coevo.selection", f"must be <= coevo.population "
                               f"({self.population}), got {self.selection}")

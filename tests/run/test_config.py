@@ -56,6 +56,8 @@ def test_dump_then_load_round_trips(tmp_path: Path) -> None:
         ({"fitness": {"episodes": True}}, "fitness.episodes: expected an integer, got True"),
         ({"coevo": {"pairs": 3}}, "config: coevo.pairs: unknown key"),
         ({"coevo": {"population": 4, "selection": 5}}, "coevo.selection: must be <="),
+        ({"coevo": {"n_pairs": 10**12}}, "coevo.n_pairs: must be in [1, 100000]"),
+        ({"coevo": {"population": 10**9, "selection": 5}}, "coevo.population: must be in"),
     ],
 )
 def test_bad_config_is_one_clear_error(data: dict, message: str) -> None:
@@ -165,7 +167,7 @@ def test_a_config_must_name_its_environment(tmp_path: Path, text: str) -> None:
         ("[qlearning]\nties = \"last\"\n", "qlearning.ties", "must be one of 'random', 'first'"),
         ("[fitness]\nepisodes = 0\n", "fitness.episodes", "must be >= 1, got 0"),
         ("[test]\nnoise = -0.5\n", "test.noise", "must be >= 0.0, got -0.5"),
-        ("[coevo]\nselection = 0\n", "coevo.selection", "must be >= 1, got 0"),
+        ("[coevo]\nselection = 0\n", "coevo.selection", "must be in [1, 100000], got 0"),
     ],
 )
 def test_range_errors_name_the_file_like_type_errors(tmp_path: Path, body: str, key: str,

@@ -75,8 +75,12 @@ class RunRequest:
                                           ("--population", self.population))
                  if value is not None]
         if given:
-            raise ConfigError("dtcc evolve", f"{', '.join(given)} do not apply to {kind} "
+            raise ConfigError("dtcc evolve", f"{', '.join(given)} {_apply(given)} to {kind} "
                               "configs (set them in the TOML)")
+
+
+def _apply(given: list[str]) -> str:
+    return "does not apply" if len(given) == 1 else "do not apply"
 
 
 class ConfiguredRun(Protocol):
@@ -139,7 +143,7 @@ class TestRequest:
         given = [f"--{n.replace('_', '-')}" for n in names
                  if getattr(self, n) != getattr(defaults, n)]
         if given:
-            raise ConfigError("dtcc test", f"{', '.join(given)} do not apply to {kind}")
+            raise ConfigError("dtcc test", f"{', '.join(given)} {_apply(given)} to {kind}")
 
 
 @dataclass(frozen=True)

@@ -85,7 +85,7 @@ def test_a_bad_vision_config_fails_with_one_line(tmp_path: Path) -> None:
     assert "task.env: unknown Atari task 'Pong-v5'" in done.stderr
     config.write_text('[task]\nkind = "vision"\n')
     done = _dtcc("evolve", str(config), "--env", "CartPole-v1")
-    assert done.returncode == 2 and "do not apply to vision configs" in done.stderr
+    assert done.returncode == 2 and "not apply to vision configs" in done.stderr
 
 
 @pytest.mark.parametrize("name", ["pong", "bowling", "boxing"])

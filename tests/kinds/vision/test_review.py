@@ -50,4 +50,4 @@ def test_options_a_pipeline_cannot_honour_are_one_line(
     for option in (["--noise", "0.1"], ["--regions"], ["--max-cycles", "5"]):
         assert main(["test", str(pipeline), *option]) == 2
         err = capsys.readouterr().err.strip()
-        assert "do not apply to vision pipelines" in err and "\n" not in err
+        assert "not apply to vision pipelines" in err and "\n" not in err

@@ -87,20 +87,26 @@ def action_names(env: Any, n_actions: int) -> tuple[str, ...]:
 def reset_episode(env: Any, seed: int) -> Frame:
     """The first frame of the episode of ``seed``: what ``env.reset(seed=seed)`` gives.
 
-    ``reset(seed=...)`` reloads the ROM (about half a second here); after the first load,
-    re-seeding the environment's two generators (``seed_game``) and a plain ``reset`` reach
-    the same state without the reload (a test checks it frame by frame). Without sticky
-    actions the emulator itself is deterministic, so in ``NoFrameskip`` games the seed
-    changes nothing: a deterministic pipeline plays the same episode every time.
+    ``reset(seed=...)`` reloads the ROM (about half a second here), and a plain ``reset``
+    does not reach the same state: the console keeps state across ``reset_game`` (in
+    Boxing the 16th plain reset after a load starts a different game, which plays the same
+    actions to another score). So the first reset of an environment is a seeded one, whose
+    emulator state is kept (``cloneState``); every later episode re-seeds the environment's
+    generators (``seed_game``: the frame-skip draws of ``-v4``) and restores that state.
+    Without sticky actions ALE's own generator is never drawn, so this is the seeded reset
+    of ``seed`` exactly (a test checks it frame by frame, after many episodes); in
+    ``NoFrameskip`` games the seed changes nothing: a deterministic pipeline plays the
+    same episode every time.
     """
     base = env.unwrapped
-    if getattr(base, "_dtcc_loaded", False):
-        base.seed_game(int(seed))
-        frame, _ = env.reset()
-    else:
+    start = getattr(base, "_dtcc_start", None)
+    if start is None:
         frame, _ = env.reset(seed=int(seed))
-        base._dtcc_loaded = True
-    return frame  # type: ignore[no-any-return]
+        base._dtcc_start = (base.ale.cloneState(), frame.copy())
+        return frame  # type: ignore[no-any-return]
+    base.seed_game(int(seed))
+    base.ale.restoreState(start[0])
+    return start[1].copy()  # type: ignore[no-any-return]
 
 
 def run_episode(env: Any, act: Callable[[Frame], int], seed: int,

@@ -17,7 +17,7 @@ from typing import Any
 
 from dtcc.jit import njit
 
-__all__ = ["scan"]
+__all__ = ["sample_changes", "scan"]
 
 
 @njit(cache=True)
@@ -40,13 +40,14 @@ def _scatter(d0: int, d1: int, d2: int, y: int, x: int, kernels: Any, out: int,
 
 @njit(cache=True)
 def scan(frame: Any, rows: Any, cols: Any, kernels: Any, image: Any, response: Any,
-         coords: Any) -> int:
+         coords: Any, where: Any) -> int:
     """Bring ``image``/``response`` to ``frame`` (210 x 160 x 3 uint8); coordinates too.
 
     ``rows``/``cols`` are the frame rows and columns the preprocessed image reads
     (``VisionStage``'s crop and resize); ``image`` is that image, ``size`` x ``size`` x 3,
-    and ``response`` its ``(k, out * out)`` int64 correlation. Returns the pixels that
-    changed; with none, ``coords`` already hold the answer.
+    and ``response`` its ``(k, out * out)`` int64 correlation. Returns how many pixels
+    changed, their indices ``y * size + x`` in ``where`` (``size * size`` of room: prefix
+    sharing records them); with none, ``coords`` already hold the answer.
     """
     size = rows.size
     out, changed = size - 4, 0
@@ -61,6 +62,7 @@ def scan(frame: Any, rows: Any, cols: Any, kernels: Any, image: Any, response: A
                 continue
             image[y, x, 0], image[y, x, 1], image[y, x, 2] = (
                 frame[r, c, 0], frame[r, c, 1], frame[r, c, 2])
+            where[changed] = y * size + x
             changed += 1
             _scatter(d0, d1, d2, y, x, kernels, out, response)
     if changed == 0:
@@ -81,3 +83,27 @@ def _first_max(values: Any) -> int:
         if values[i] == best:
             return i
     return 0
+
+
+
+@njit(cache=True)
+def sample_changes(frame: Any, rows: Any, cols: Any, sample: Any, where: Any) -> int:
+    """Bring ``sample`` to ``frame`` at the pixels a stage reads; the changed ones to ``where``.
+
+    ``frame`` is 210 x 160 x 3 uint8, ``rows``/``cols`` the frame rows and columns the
+    preprocessed image reads (as in ``scan``), ``sample`` that image (updated in place) and
+    ``where`` room for ``rows.size * cols.size`` pixel indices ``y * cols.size + x``;
+    returns how many changed (prefix sharing records them, ``dtcc.kinds.vision.prefix``).
+    """
+    n = 0
+    for y in range(rows.size):
+        r = rows[y]
+        for x in range(cols.size):
+            c = cols[x]
+            if (frame[r, c, 0] != sample[y, x, 0] or frame[r, c, 1] != sample[y, x, 1]
+                    or frame[r, c, 2] != sample[y, x, 2]):
+                sample[y, x, 0], sample[y, x, 1], sample[y, x, 2] = (
+                    frame[r, c, 0], frame[r, c, 1], frame[r, c, 2])
+                where[n] = y * cols.size + x
+                n += 1
+    return n

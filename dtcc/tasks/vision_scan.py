@@ -55,6 +55,8 @@ class Scanner:
         self._image = np.zeros((stage.size, stage.size, CHANNELS), dtype=np.uint8)
         self._response = np.zeros((stage.k, cells // stage.k), dtype=np.int64)
         self._coords = np.zeros(2 * stage.k, dtype=np.int64)
+        self._where = np.zeros(stage.size * stage.size, dtype=np.int64)
+        self._changed = -1
         taps = stage._taps  # (k, 25, 3)
         self.taps_t = np.ascontiguousarray(taps.transpose(0, 2, 1))  # (k, 3, 25)
         self.targets = _targets(stage.size, stage.out)
@@ -78,12 +80,24 @@ class Scanner:
             return self.numpy_coordinates(frame)
         if frame.shape != (FRAME_ROWS, FRAME_COLS, CHANNELS):
             raise DtccError("frame", f"expected 210 x 160 x 3, got {frame.shape}")
-        _SCAN(frame, self._rows, self._cols, self._kernels, self._image, self._response,
-              self._coords)
+        self._changed = _SCAN(frame, self._rows, self._cols, self._kernels, self._image,
+                              self._response, self._coords, self._where)
         return tuple(self._coords.tolist())
+
+    def changes(self) -> tuple[NDArray[np.int64], NDArray[np.uint8]] | None:
+        """The preprocessed pixels the last ``coordinates`` call saw change, and their values.
+
+        Indices are ``y * size + x``; values ``(n, 3)``. None where the compiled loop did
+        not run (no numba, or no frame yet): the caller then finds the changes itself.
+        """
+        if self._changed < 0:
+            return None
+        where = self._where[:self._changed]
+        return where, self._image.reshape(-1, CHANNELS)[where]
 
     def numpy_coordinates(self, frame: NDArray[np.uint8]) -> tuple[int, ...]:
         """``coordinates`` by numpy array operations (no numba needed)."""
+        self._changed = -1
         if self._first is not None:
             self._rebase(self._first)
             self._first = None

@@ -3,7 +3,9 @@
 A job is small plain data (the integer kernels, the typed tree, the episode seeds, the
 step cap); a :class:`PairWorker`, built once per worker process, holds the ALE environment.
 Each episode builds a :class:`~dtcc.kinds.vision.stage.Scanner` around its first frame, so the
-stage costs a sparse update per step (see ``dtcc.kinds.vision.stage``).
+stage costs a sparse update per step (see ``dtcc.kinds.vision.stage``); in ``NoFrameskip``
+games the steps an earlier evaluation already took are not emulated again
+(``dtcc.kinds.vision.prefix``).
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ import numpy as np
 
 from dtcc.ir.nodes import Tree
 from dtcc.kinds.vision.behaviour import tree_actions
+from dtcc.kinds.vision.prefix import PrefixCache, shares_prefixes
 from dtcc.kinds.vision.stage import KERNEL, VisionStage
 from dtcc.rl.closure import compile_tree
 from dtcc.tasks.atari import Frame, make_env, run_episode
@@ -72,10 +75,18 @@ def pipeline_act(stage: VisionStage, tree: Tree) -> PipelineAct:
 
 
 class PairWorker:
-    """What each worker process holds: one environment of the run's task."""
+    """What each worker process holds: one environment of the run's task.
 
-    def __init__(self, env_id: str) -> None:
+    In ``NoFrameskip`` games it also keeps the episodes it played
+    (:class:`~dtcc.kinds.vision.prefix.PrefixCache`), so an evaluation that begins with the
+    actions of an earlier one is not emulated again; ``share_prefixes=False`` emulates
+    every step (the same results, exactly).
+    """
+
+    def __init__(self, env_id: str, share_prefixes: bool = True) -> None:
         self.env = make_env(env_id)
+        self.cache = (PrefixCache(self.env) if share_prefixes and shares_prefixes(env_id)
+                      else None)
 
     def close(self) -> None:
         """Release the environment."""
@@ -88,7 +99,10 @@ class PairWorker:
         steps = 0
         for seed in job.seeds:
             act.scanner = None
-            total, n = run_episode(self.env, act, seed, job.max_steps)
+            if self.cache is not None:
+                total, n = self.cache.play(act, seed, job.max_steps)
+            else:
+                total, n = run_episode(self.env, act, seed, job.max_steps)
             returns.append(total)
             steps += n
         return PairResult(statistics.fmean(returns), tuple(returns), steps)

@@ -54,6 +54,28 @@ def test_the_soft_reset_plays_the_episode_a_seeded_reset_plays(game: str) -> Non
         assert hard[0] != hard[1]
 
 
+@pytest.mark.parametrize("game", ["BoxingNoFrameskip-v4", "Boxing-v4"])
+def test_many_episodes_later_a_reset_still_starts_the_seeded_game(game: str) -> None:
+    # The console keeps state across ALE's plain reset: Boxing's 16th plain reset after a
+    # load started another game (the same actions then diverged at frame 38, and over
+    # 1 500 frames scored +2 instead of -2), so a worker's results depended on how many
+    # episodes it had played before.
+    env = make_env(game)
+
+    def play(first: np.ndarray) -> list[bytes]:
+        draw = np.random.default_rng(4)
+        frames = [first.tobytes()]
+        for _ in range(60):
+            frame, *_ = env.step(int(draw.integers(6)))
+            frames.append(frame.tobytes())
+        return frames
+
+    hard = play(env.reset(seed=3)[0])
+    soft = [play(reset_episode(env, 3)) for _ in range(20)]
+    env.close()
+    assert all(frames == hard for frames in soft)
+
+
 def test_resize_is_nearest_pixel_centre_with_gaps_of_one_pixel_at_most() -> None:
     rows, cols = source_index(96, 175), source_index(96, 160)
     assert rows[0] == 0 and rows[-1] == 174 and cols[:4] == [0, 2, 4, 5]

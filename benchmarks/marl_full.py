@@ -107,13 +107,14 @@ def main() -> None:
     args = parser.parse_args()
     for config in args.configs:
         name = f"marl_full_{config.stem}.json"
-        known = {int(r["seed"]): r for r in read_results(name, args.write).get("runs", [])}
         for seed in args.seeds:
-            known[seed] = run_seed(config, seed)
+            row = run_seed(config, seed)
             print(json.dumps({"config": config.stem, "seed": seed,
-                              "kills_mean": known[seed]["test"]["kills_mean"]}), flush=True)
-            rows = [known[s] for s in sorted(known)]
-            save(name, summarise(config, rows), args.write)
+                              "kills_mean": row["test"]["kills_mean"]}), flush=True)
+            # Read just before writing: another invocation may have added seeds meanwhile.
+            known = {int(r["seed"]): r for r in read_results(name, args.write).get("runs", [])}
+            known[seed] = row
+            save(name, summarise(config, [known[s] for s in sorted(known)]), args.write)
 
 
 if __name__ == "__main__":

@@ -18,10 +18,9 @@ from dtcc.ir.parse import parse
 from dtcc.ir.walk import leaves
 from dtcc.kinds.team.best import AgentBest
 from dtcc.kinds.team.config import TeamConfig
-from dtcc.kinds.team.team import Agent, Team
+from dtcc.kinds.team.team import Agent, Team, shape_metrics
 from dtcc.kinds.team.testing import test_team, with_coverage
 from dtcc.kinds.workspace import resolve_grammar
-from dtcc.metrics import complexity, depth, splits
 from dtcc.policy import LeafStats
 from dtcc.run import LogRows, RunDir
 from dtcc.tasks.battlefield import MultiAgentTask, get_task
@@ -38,8 +37,7 @@ def _agent(name: str, best: AgentBest, task: MultiAgentTask) -> Agent:
             visits = tuple(best.leaves.visits[leaf.id])
             table[leaf.id] = LeafStats(q.index(max(q)), tuple(q), visits)
     metrics = {"fitness": best.fitness, "generation": float(best.generation),
-               "complexity_M": complexity(tree), "depth": float(depth(tree)),
-               "splits": float(splits(tree)), "leaves": float(len(leaves(tree)))}
+               **shape_metrics(tree)}
     return Agent(name, tree, table, metrics, best.phenotype, tuple(best.genotype))
 
 

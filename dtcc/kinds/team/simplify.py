@@ -9,8 +9,6 @@ the simplified team is re-tested on the same seeds, so the report shows what cha
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 from dtcc.ir.nodes import Action, Tree
 from dtcc.ir.walk import leaves, splits
 from dtcc.kinds.team.team import Agent, Team
@@ -27,8 +25,7 @@ __all__ = ["simplify_team"]
 def _fixed(agent: Agent, tree: Tree) -> Agent:
     table = {leaf.id: LeafStats(leaf.output.k if isinstance(leaf.output, Action) else None)
              for leaf in leaves(tree)}
-    return replace(agent, tree=tree, leaves={k: v for k, v in table.items()
-                                             if v.action is None})
+    return agent.reshaped(tree, {k: v for k, v in table.items() if v.action is None})
 
 
 def simplify_team(team: Team, episodes: int, seed: int,

@@ -42,7 +42,8 @@ from dtcc.policy_schema import (
 )
 from dtcc.tasks.battlefield import MultiAgentTask, get_task
 
-__all__ = ["FORMAT", "Agent", "Team", "load_team", "loads_team", "resolved_trees", "role"]
+__all__ = ["FORMAT", "Agent", "Team", "load_team", "loads_team", "resolved_trees", "role",
+           "shape_metrics"]
 
 FORMAT: Final = TEAM_FORMAT
 
@@ -79,6 +80,22 @@ class Agent:
     metrics: dict[str, float] = field(default_factory=dict)
     phenotype: str | None = None
     genotype: tuple[int, ...] | None = None
+
+    def reshaped(self, tree: Tree, table: dict[int, LeafStats]) -> Agent:
+        """The agent with another tree (a simplified one), its shape metrics recomputed.
+
+        A rewritten file must never report the old tree's M.
+        """
+        return replace(self, tree=tree, leaves=table,
+                       metrics={**self.metrics, **shape_metrics(tree)})
+
+
+def shape_metrics(tree: Tree) -> dict[str, float]:
+    """The tree's M (thesis eq. 3.1), depth, splits and leaves, as a team file records them."""
+    from dtcc.metrics import complexity, depth, splits
+
+    return {"complexity_M": complexity(tree), "depth": float(depth(tree)),
+            "splits": float(splits(tree)), "leaves": float(len(leaves(tree)))}
 
 
 @dataclass(frozen=True)

@@ -8,6 +8,7 @@ IQL evaluation learns (on the native engine: the real game, exact against magent
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
 import pytest
 
@@ -44,3 +45,22 @@ def test_one_evaluation_learns_leaves_that_fight() -> None:
     team, train_kills = learned_team(500, 100, 0)
     tested, _ = testing.test_team(team, 20, 0)
     assert train_kills > 2 and tested["kills_mean"] >= 4
+
+
+def test_a_simplified_team_reports_its_simplified_trees(tmp_path: Path) -> None:
+    """The rule's 17 splits shrink under visit pruning; the file's metrics must follow."""
+    from dtcc.cli import main
+    from dtcc.ir import walk
+    from dtcc.kinds.team.team import load_team
+    from dtcc.metrics import complexity
+
+    source, out = tmp_path / "rule.team.json", tmp_path / "simple.team.json"
+    rule_team(100).save(source)
+    assert main(["simplify", str(source), "-o", str(out), "--episodes", "3"]) == 0
+    simplified = load_team(out)
+    assert any(complexity(a.tree) < complexity(b.tree)
+               for a, b in zip(simplified.agents, load_team(source).agents, strict=True))
+    for agent in simplified.agents:
+        assert agent.metrics["complexity_M"] == complexity(agent.tree)
+        assert agent.metrics["splits"] == float(len(walk.splits(agent.tree)))
+

@@ -240,6 +240,31 @@ class FlatMapper:
                   np.array(sizes + [1], dtype=np.int64))
         return FlatMapper(direct, max_wraps, tables, bases, outputs)
 
+    def fresh(self) -> FlatMapper:
+        """This walker with buffers and a test table of its own, for one more worker.
+
+        A Dask worker builds each thread's evaluator from the same unpickled arguments;
+        threads sharing one walker's buffers would overwrite each other's splits between
+        the two passes.
+        """
+        return FlatMapper(self.direct, self.max_wraps, self._tables, self._bases, self.outputs)
+
+    def warm_up(self) -> None:
+        """Load (or compile) both compiled passes now, on arguments of the real types.
+
+        A run calls it before its workers fork, so they inherit the loaded code; otherwise
+        each worker loads it from numba's cache on its first genotype (about a second).
+        """
+        links, keys, plans, todo, counts = self._buffers
+        frozen = np.zeros(0, dtype=np.int64)
+        frozen.flags.writeable = False  # GE's genotypes: a read-only array is another type
+        for codons in (np.zeros(0, dtype=np.int64), frozen):  # no codons: runs out at once
+            _walk(codons, self.max_wraps, self.direct.start, *self._tables, MAX_SPLIT_DEPTH,
+                  links, keys, plans, todo, counts)
+        t = self._tests
+        _assemble(links[:0], np.zeros(0, dtype=np.int64), t.rows.data, t.values.data,
+                  t.needs.data, t.spans.data, t.code.data, t.consts.data)
+
     def _allocate(self, codons: int) -> tuple[_Array, ...]:
         reads = (self.max_wraps + 1) * codons + 2
         return (np.zeros((reads, 2), dtype=np.int64), np.zeros(reads, dtype=np.int64),

@@ -3,12 +3,17 @@
 A job is small plain data (a phenotype's text, its ``SeedSequence``, the action table a
 continuous tree's slots index); a :class:`FitnessWorker`, built once per worker process,
 holds the environment and a parsed-tree cache and turns a job into an :class:`Evaluation`.
+A :class:`GenotypeJob` carries the codons instead and the worker maps them: mapping a
+1024-codon genotype and pickling its tree cost the parent about as much as a worker's
+evaluation of it early in a CartPole run, serially, while both workers waited.
 Also here: what both run kinds record (the best individual, the log row), their
 configuration fingerprint, and the reader of the checkpoints older dtcc versions wrote.
 """
 
 from __future__ import annotations
 
+import copy
+import functools
 import statistics
 import threading
 from collections.abc import Callable
@@ -45,9 +50,9 @@ if TYPE_CHECKING:
     from dtcc.rl.native.flat import FlatGenome
     from dtcc.tasks import TaskSpec
 
-__all__ = ["LOG_COLUMNS", "Best", "EpisodicGenerations", "Evaluation", "FitnessWorker", "Job",
-           "Mapped", "Mapper", "TreeCache", "evaluation_seed", "fingerprint", "log_row",
-           "read_best", "run_episodic"]
+__all__ = ["LOG_COLUMNS", "Best", "EpisodicGenerations", "Evaluation", "FitnessWorker",
+           "GenotypeJob", "Job", "Mapped", "Mapper", "TreeCache", "evaluation_seed",
+           "fingerprint", "log_row", "mapper_for", "read_best", "run_episodic"]
 
 LOG_COLUMNS = ("generation", "best", "mean", "median", "valid_share", "evaluations",
                "env_steps", "seconds")
@@ -78,6 +83,47 @@ class Job:
         if mapped.flat is not None:  # the text is not needed to evaluate: not made here
             return Job(None, seed, table, None, mapped.flat)
         return Job(mapped.phenotype, seed, table, mapped.tree)
+
+
+@dataclass(frozen=True, slots=True)
+class GenotypeJob:
+    """One fitness evaluation whose worker maps the genotype itself.
+
+    This is what crosses the pipe for every individual, so it holds bytes and ints only:
+    the codons in the narrowest unsigned type that holds ``codon_max`` (2 bytes each for the
+    thesis' 40 000, not 8), and the individual's place, from which the worker draws the seed
+    the parent would have (``evaluation_seed``). A generation of 200 jobs with 1024-codon
+    arrays and seed objects took about 5 ms to pickle and as long to unpickle; these, 1 ms.
+    """
+
+    codons: bytes
+    dtype: str
+    generation: int
+    index: int
+
+    @staticmethod
+    def of(genotype: np.ndarray[Any, Any], codon_max: int, generation: int,
+           index: int) -> GenotypeJob:
+        """The job for individual ``index`` of ``generation`` (codons below ``codon_max``)."""
+        dtype = _codon_dtype(codon_max)
+        return GenotypeJob(genotype.astype(dtype).tobytes(), dtype.str, generation, index)
+
+    def genotype(self) -> np.ndarray[Any, Any]:
+        """The codons as the parent's ``int64`` array."""
+        return np.frombuffer(self.codons, self.dtype).astype(np.int64)
+
+    def __reduce__(self) -> tuple[type[GenotypeJob], tuple[bytes, str, int, int]]:
+        """Pickle as the four fields (a slotted dataclass's default state is slower)."""
+        return GenotypeJob, (self.codons, self.dtype, self.generation, self.index)
+
+
+@functools.lru_cache(maxsize=8)
+def _codon_dtype(codon_max: int) -> np.dtype[Any]:
+    """The narrowest unsigned integer type that holds every codon below ``codon_max``."""
+    for kind in (np.uint8, np.uint16, np.uint32):
+        if codon_max - 1 <= np.iinfo(kind).max:
+            return np.dtype(kind)
+    return np.dtype(np.int64)
 
 
 class Mapped:
@@ -112,9 +158,17 @@ class Evaluation:
 
 
 class FitnessWorker:
-    """What each worker process holds: one environment, reused for every job."""
+    """What each worker process holds: one environment, reused for every job.
 
-    def __init__(self, config: RunConfig) -> None:
+    ``mapper`` maps the genotypes of :class:`GenotypeJob` s; the run passes its own, which a
+    forked worker inherits as it is (a spawned or Dask worker gets a pickled copy), so no
+    worker loads the grammar again; each worker takes its own buffers of it
+    (:meth:`Mapper.own`). Without one it is built on the first such job.
+    """
+
+    def __init__(self, config: RunConfig, mapper: Mapper | None = None) -> None:
+        self._config = config
+        self._mapper = None if mapper is None else mapper.own()
         task = task_for(config)
         delta = config.fitness.early_stopping
         early = EarlyStopping(delta, config.fitness.early_stopping_score) if delta else None
@@ -127,8 +181,13 @@ class FitnessWorker:
         """Release the environment."""
         self._evaluator.close()
 
-    def __call__(self, job: Job) -> Evaluation:
+    def __call__(self, job: Job | GenotypeJob) -> Evaluation:
         """Train the job's tree and report its fitness (−1000 for an invalid genotype)."""
+        if isinstance(job, GenotypeJob):
+            if self._mapper is None:
+                self._mapper = mapper_for(self._config)
+            job = Job.of(self._mapper(job.genotype()),
+                         evaluation_seed(self._config, job.generation, job.index))
         if job.flat is not None:
             done = self._evaluator.train_flat(job.flat, job.seed, job.table)
             return Evaluation(done.fitness, done.q, done.visits, done.steps)
@@ -219,12 +278,36 @@ class Mapper:
         mapping = self.grammar.map(genotype, max_wraps=self.max_wraps)
         return None if mapping is None else Mapped(mapping.phenotype, None)
 
+    def own(self) -> Mapper:
+        """This mapper for one more worker: the same grammar and tables, its own buffers."""
+        twin = copy.copy(self)
+        if self.flat is not None:
+            twin.flat = self.flat.fresh()
+        return twin
+
+    def warm_up(self) -> None:
+        """Load the flat mapper's compiled code (if any) before workers fork; see FlatMapper."""
+        if self.flat is not None:
+            self.flat.warm_up()
+
     def _text(self, genotype: np.ndarray[Any, Any]) -> str:
         """The phenotype text of a genotype the flat mapper mapped (so it maps)."""
         assert self.direct is not None
         built = self.direct(genotype, self.max_wraps)
         assert built is not None
         return built[0]
+
+
+def mapper_for(config: RunConfig, grammar: Grammar | None = None) -> Mapper:
+    """The mapper of a gymnasium run: direct trees where the grammar allows, flat if native.
+
+    ``grammar`` is the run's, when the caller already loaded it.
+    """
+    task, features = task_for(config), Features(config.task.features)
+    if grammar is None:
+        grammar = grammar_for(config, task)
+    native = resolve_backend(config.fitness.backend, task, features) == "native"
+    return Mapper(grammar, config.grammar.max_wraps, task.signature, flat=native)
 
 
 def log_row(fitness: list[float], results: list[Evaluation]) -> dict[str, Any]:
@@ -299,15 +382,12 @@ def run_episodic(config: RunConfig, run_dir: RunDir, kind: str,
     is the same for all of them. ``grammar`` is the one ``grammar_for(config, task)``
     already gave the caller (it is loaded and checked here otherwise).
     """
-    if grammar is None:
-        grammar = grammar_for(config, task_for(config))
     task, features = task_for(config), Features(config.task.features)
-    native = resolve_backend(config.fitness.backend, task, features) == "native"
-    mapper = Mapper(grammar, config.grammar.max_wraps, task.signature, flat=native)
+    mapper = mapper_for(config, grammar)
     plan = Plan(kind, dump_toml(config), fingerprint(config), config.run.generations,
                 config.run.workers, lambda saved: build(mapper, saved), FitnessWorker,
-                (config,), legacy=_legacy,
-                prepare=lambda reporter: _warm_up(config, task, features, reporter))
+                (config, mapper), legacy=_legacy,
+                prepare=lambda reporter: _warm_up(config, task, features, reporter, mapper))
     return run_plan(plan, run_dir, resume=resume, force=force, reporter=reporter, clock=clock)
 
 
@@ -317,8 +397,8 @@ COMPILING = ("compiling the native kernels once (about a minute); later runs loa
 
 
 def _warm_up(config: RunConfig, task: TaskSpec, features: Features, reporter: Reporter,
-             after: float = 2.0) -> float:
-    """Compile (or load) the native kernels here, so forked workers inherit them.
+             mapper: Mapper | None = None, after: float = 2.0) -> float:
+    """Compile (or load) the native kernels and the mapper's here, so forked workers inherit them.
 
     A first run compiles for about a minute and would print nothing meanwhile; if loading
     takes more than ``after`` seconds the reporter says why.
@@ -327,7 +407,10 @@ def _warm_up(config: RunConfig, task: TaskSpec, features: Features, reporter: Re
     timer.daemon = True
     timer.start()
     try:
-        return warm_up(config.fitness.backend, task, features)
+        seconds = warm_up(config.fitness.backend, task, features)
+        if mapper is not None:
+            mapper.warm_up()
+        return seconds
     finally:
         timer.cancel()
 

@@ -34,8 +34,8 @@ from typing import Any, TypeVar
 
 from dtcc.run.scheduler import BatchExecutor, Scheduler, current_scheduler, use_scheduler
 
-__all__ = ["BatchExecutor", "Scheduler", "SerialExecutor", "current_scheduler", "make_executor",
-           "map_jobs", "use_scheduler"]
+__all__ = ["BatchExecutor", "Scheduler", "SerialExecutor", "current_scheduler", "guided_chunks",
+           "make_executor", "map_jobs", "use_scheduler"]
 
 T = TypeVar("T")
 
@@ -138,6 +138,23 @@ def _threads_unsafe() -> bool:
     return sys.platform != "linux"
 
 
+def guided_chunks(n: int, workers: int) -> list[tuple[int, int]]:
+    """``(start, stop)`` of the chunks ``n`` jobs go out in: large first, single jobs last.
+
+    Each chunk is the rest's share of ``2 * workers``: a round trip per chunk, not per
+    job (an early CartPole evaluation costs about as much as its IPC), about ``2 * workers
+    * ln(n)`` chunks in all, and the last ones small enough that no worker idles long
+    while another finishes the generation (equal chunks of 7 left up to a chunk of
+    500-step episodes to one worker).
+    """
+    chunks, start = [], 0
+    while start < n:
+        size = max(1, -(-(n - start) // (2 * workers)))
+        chunks.append((start, start + size))
+        start += size
+    return chunks
+
+
 def map_jobs(
     executor: Executor,
     jobs: Sequence[Any] | Iterable[Any],
@@ -157,13 +174,9 @@ def map_jobs(
                 on_result(1)
         return results
     batch = list(jobs)
-    # A few chunks per worker: one round trip per chunk instead of per job (a CartPole
-    # evaluation early in a run costs about a millisecond, the same as its IPC), while
-    # still balancing uneven jobs across workers.
     workers = getattr(executor, "_max_workers", 2) or 2
-    size = max(1, -(-len(batch) // (16 * workers)))
-    chunks = [batch[i:i + size] for i in range(0, len(batch), size)]
-    futures = [executor.submit(_run_chunk, chunk) for chunk in chunks]
+    futures = [executor.submit(_run_chunk, batch[start:stop])
+               for start, stop in guided_chunks(len(batch), workers)]
     for future in futures:
         done = future.result()
         results.extend(done)

@@ -4,11 +4,11 @@ The discrete run kind is the run framework's four seams and nothing else: GE as 
 (``dtcc.ge``), :class:`~dtcc.kinds.episodic.FitnessWorker` as the Evaluator (Q-learning episodes),
 ``dtcc.run.executor`` for where they run, and ``dtcc.run.RunDir`` for the directory.
 
-Data flows one way: genotype → grammar mapping → phenotype text and (``dtcc.ge.direct``,
-for grammars of the thesis' shape) its typed IR tree, built in the same walk; otherwise the
-worker parses the text → Q-learning episodes → fitness → GE. Randomness, under the run's
-``SeedSequence(seed)``: ``(0, g)`` GE in generation ``g``, ``(1, g, i)`` individual ``i``'s
-training, ``(2,)`` the final test.
+Data flows one way: genotype → (in the worker) grammar mapping → phenotype text and
+(``dtcc.ge.direct``, for grammars of the thesis' shape) its typed IR tree, built in the same
+walk; otherwise the worker parses the text → Q-learning episodes → fitness → GE.
+Randomness, under the run's ``SeedSequence(seed)``: ``(0, g)`` GE in generation ``g``,
+``(1, g, i)`` individual ``i``'s training, ``(2,)`` the final test.
 """
 
 from __future__ import annotations
@@ -26,10 +26,9 @@ from dtcc.grammar import Grammar
 from dtcc.kinds.episodic import (
     Best,
     Evaluation,
-    Job,
+    GenotypeJob,
     Mapper,
     better,
-    evaluation_seed,
     log_row,
     read_best,
     run_episodic,
@@ -62,19 +61,24 @@ class DiscreteGenerations:
         return self.ge.next_rng_index
 
     def step(self, executor: Executor, on_result: Callable[[int], None]) -> dict[str, Any]:
-        """Ask, map, evaluate, tell; keep the best individual."""
+        """Ask, evaluate (the workers map), tell; keep the best individual.
+
+        The parent maps only a new best, for its text: mapping all ``n_p`` here was the
+        serial part that kept two workers from halving a generation.
+        """
         index, seed = self.ge.next_rng_index, self.config.run.seed
         rng = generator(seed, "search", index)
         genotypes = self.ge.asked(rng)
-        mapped = [self.mapper(g) for g in genotypes]
-        jobs = [Job.of(m, evaluation_seed(self.config, index, i))
-                for i, m in enumerate(mapped)]
+        codon_max = self.config.ge.codon_max
+        jobs = [GenotypeJob.of(g, codon_max, index, i) for i, g in enumerate(genotypes)]
         results: list[Evaluation] = map_jobs(executor, jobs, on_result=on_result)
         self.ge.tell([r.fitness for r in results])
-        for result, m, genotype in zip(results, mapped, genotypes, strict=True):
-            if m is not None and better(result, self.best):
-                self.best = Best(result.fitness, [int(c) for c in genotype], m.phenotype, index,
-                                 result.q, result.visits)
+        for result, genotype in zip(results, genotypes, strict=True):
+            if better(result, self.best):  # so it mapped: an unmappable one is never better
+                mapped = self.mapper(genotype)
+                assert mapped is not None
+                self.best = Best(result.fitness, [int(c) for c in genotype], mapped.phenotype,
+                                 index, result.q, result.visits)
         return log_row(self.ge.fitness.tolist(), results)
 
     def state(self) -> dict[str, Any]:

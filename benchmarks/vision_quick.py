@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import subprocess
 import sys
 import tempfile
@@ -42,10 +43,10 @@ def _test(policy: Path, episodes: int, cap: int, *extra: str) -> dict[str, objec
     return dict(json.loads(done.stdout))
 
 
-def run(game: str, episodes: int, out_root: Path) -> dict[str, object]:
+def run(game: str, episodes: int, out_root: Path, seed: int = 0) -> dict[str, object]:
     config = ROOT / "examples" / "quick" / f"{game}.toml"
-    out = out_root / game
-    seconds = dtcc_evolve(config, 0, out)
+    out = out_root / game / f"s{seed}"
+    seconds = dtcc_evolve(config, seed, out)
     log = (out / "log.csv").read_text().splitlines()
     header = log[0].split(",")
     rows = [dict(zip(header, line.split(","), strict=True)) for line in log[1:]]
@@ -57,17 +58,34 @@ def run(game: str, episodes: int, out_root: Path) -> dict[str, object]:
     baseline = _test(policy, episodes, GAMES[game], "--baseline", "random")
     pairs = sum(int(r["pairs"]) for r in rows)
     evaluated = sum(int(r["evaluations"]) for r in rows)
-    return {"config": str(config.relative_to(ROOT)), "evolve_seconds": round(seconds, 1),
+    return {"config": str(config.relative_to(ROOT)), "seed": seed,
+            "evolve_seconds": round(seconds, 1),
             "generations": len(rows), "train_best": metrics["train_mean"],
             "complexity_M": metrics["complexity_M"], "pairs": pairs, "evaluated": evaluated,
             "saved_share": round(1 - evaluated / pairs, 3), "test_max_steps": GAMES[game],
-            "pipeline": pipeline, "random": baseline, "test_seconds": round(test_seconds, 1)}
+            "pipeline": pipeline, "random": baseline, "test_seconds": round(test_seconds, 1),
+            **margin(pipeline, baseline, episodes)}
+
+
+def margin(pipeline: dict[str, object], baseline: dict[str, object],
+           episodes: int) -> dict[str, float | None]:
+    """Pipeline minus random actions, and that difference in standard errors of it.
+
+    The two sides are independent samples of ``episodes`` test episodes each (the same seeds,
+    but a deterministic NoFrameskip pipeline plays one episode whatever the seed).
+    """
+    diff = float(pipeline["mean"]) - float(baseline["mean"])  # type: ignore[arg-type]
+    se = math.sqrt((float(pipeline["std"]) ** 2  # type: ignore[arg-type]
+                    + float(baseline["std"]) ** 2) / episodes)  # type: ignore[arg-type]
+    return {"margin": round(diff, 3), "margin_se": round(diff / se, 2) if se > 0 else None}
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--games", default="pong,bowling,boxing")
     parser.add_argument("--episodes", type=int, default=10)
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0],
+                        help="run seeds (several: the entry lists every seed's figures)")
     parser.add_argument("--out-root", type=Path, default=None,
                         help="keep the run directories here (default: a temporary folder)")
     add_write_flag(parser)
@@ -78,8 +96,9 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         root = args.out_root or Path(tmp)
         for game in args.games.split(","):
-            results[game] = {**run(game, args.episodes, root), "command": command(),
-                             "provenance": provenance()}
+            runs = [run(game, args.episodes, root, seed) for seed in args.seeds]
+            entry = runs[0] if len(runs) == 1 else {"seeds": runs}
+            results[game] = {**entry, "command": command(), "provenance": provenance()}
             print(json.dumps({game: results[game]}))
     save("vision_quick.json", {"episodes": args.episodes, "games": results}, args.write)
 

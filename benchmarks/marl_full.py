@@ -24,7 +24,12 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from results_io import ROOT, add_write_flag, dtcc_evolve, read_results, save
+
+from dtcc.kinds.team.backend import factory
+from dtcc.kinds.team.evaluate import TeamJob
+from dtcc.kinds.team.iql import IQLParams
 
 CONFIGS = [Path("examples/battlefield.toml"), Path("examples/battlefield_single.toml")]
 RUNS = ROOT / "runs" / "marl_full"
@@ -83,7 +88,32 @@ def _row(out: Path, seed: int, seconds: float | None) -> dict[str, Any]:
             "wall_seconds": seconds, "generations_logged": len(log) - 1,
             "M_per_agent": ms, "M_mean": statistics.fmean(ms),
             "M_simplified_per_agent": simple_ms, "M_simplified_mean": statistics.fmean(simple_ms),
-            "log_last": log[-1], "run_dir": str(out.relative_to(ROOT))}
+            "log_last": log[-1], "run_dir": str(out.relative_to(ROOT)),
+            "who_fights": who_fights(out, best)}
+
+
+def who_fights(out: Path, best: dict[str, Any], seeds: tuple[int, ...] = (0, 1)
+               ) -> dict[str, Any]:
+    """The best team's trees in fresh training evaluations (new leaves, IQL as in the search).
+
+    An agent's fitness in the search was measured beside other teammates; here all twelve
+    best trees play together, so this says how many of them fight (fitness > 0: more hit
+    and kill reward than step and attack cost) once they are one team.
+    """
+    raw = tomllib.loads((out / "config.toml").read_text())
+    cycles, episodes = int(raw["task"]["max_cycles"]), int(raw["team"]["episodes"])
+    texts = tuple(a["phenotype"] for a in best["agents"])
+    evaluator = factory(raw["task"]["env"], cycles, IQLParams(**raw.get("iql", {})), "auto")
+    try:
+        runs = [evaluator(TeamJob(texts, np.random.SeedSequence(s), episodes)) for s in seeds]
+    finally:
+        evaluator.close()
+    return {"seeds": list(seeds), "episodes": episodes,
+            "fitness_per_agent": [[round(f, 2) for f in r.fitness] for r in runs],
+            "fighters": [sum(f > 0 for f in r.fitness) for r in runs],
+            "kills_mean": [round(r.kills_mean, 3) for r in runs],
+            "search_fitness_per_agent": [round(float(a["metrics"]["fitness"]), 2)
+                                         for a in best["agents"]]}
 
 
 def summarise(config: Path, rows: list[dict[str, Any]]) -> dict[str, Any]:
@@ -113,6 +143,8 @@ def main() -> None:
                               "kills_mean": row["test"]["kills_mean"]}), flush=True)
             # Read just before writing: another invocation may have added seeds meanwhile.
             known = {int(r["seed"]): r for r in read_results(name, args.write).get("runs", [])}
+            if row["wall_seconds"] is None and seed in known:  # read back: keep its time
+                row["wall_seconds"] = known[seed].get("wall_seconds")
             known[seed] = row
             save(name, summarise(config, [known[s] for s in sorted(known)]), args.write)
 

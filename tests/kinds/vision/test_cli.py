@@ -95,4 +95,5 @@ def test_the_example_configs_load_at_table_5_1_and_quick_scale(name: str) -> Non
     assert (full.tree.max_depth, full.tree.condition_depth, full.tree.tournament) == (4, 2, 10)
     assert (full.fitness.episodes, full.fitness.pairing, full.vision.sigma) == (3, "all", 0.1)
     quick = load_vision_config(ROOT / "examples" / "quick" / f"{name}.toml")
-    assert quick.run.workers == 1 and quick.task.env == full.task.env
+    # Quick configs fit the 2 cores a laptop or CI machine has (Boxing uses both).
+    assert 1 <= quick.run.workers <= 2 and quick.task.env == full.task.env

@@ -1,12 +1,15 @@
 """The quick vision configs end to end: evolve, test the pipeline, test random actions.
 
     python benchmarks/vision_quick.py
+    python benchmarks/vision_quick.py --games boxing --seeds 0 1 2 --episodes 100
 
-For each of examples/quick/{pong,bowling,boxing}.toml: ``dtcc evolve`` (one worker, its
-wall time), then ``dtcc test --json`` of the best pipeline and ``dtcc test --json
---baseline random`` on the same test episodes, each ``--episodes`` episodes capped at the
-game's ``--max-steps`` below (a pipeline that never throws would play Bowling's 108 000
-frames). Writes ``vision_quick.json`` (``--write``: the tracked copy).
+For each of examples/quick/{pong,bowling,boxing}.toml and each ``--seeds`` run seed:
+``dtcc evolve`` (the config's workers, its wall time), then ``dtcc test --json`` of the best
+pipeline and ``dtcc test --json --baseline random`` on the same test episodes, each
+``--episodes`` episodes capped at the game's ``--max-steps`` below (a pipeline that never
+throws would play Bowling's 108 000 frames), and the pipeline's margin over random actions
+in standard errors of the difference. Writes ``vision_quick.json`` (``--write``: the tracked
+copy); a game run for several seeds lists each seed's figures under ``seeds``.
 """
 
 from __future__ import annotations

@@ -29,13 +29,12 @@ import argparse
 import csv
 import json
 import math
-import resource
 import statistics
 import tempfile
 from pathlib import Path
 from typing import Any
 
-from results_io import add_write_flag, dtcc_evolve, save
+from results_io import add_write_flag, children_cpu, dtcc_evolve, save
 
 CONFIG = Path(__file__).resolve().parent.parent / "examples" / "lunarlander_oblique.toml"
 FULL_GENERATIONS = 101  # Table 3.6: 100 generations after the initial population
@@ -43,20 +42,15 @@ POPULATION = 100
 WORKERS = 2
 
 
-def _children_cpu() -> float:
-    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return usage.ru_utime + usage.ru_stime
-
-
 def timed_run(generations: int, seed: int, *options: str) -> tuple[list[float], dict[str, Any]]:
     """One ``dtcc evolve`` on 2 workers: cumulative seconds per generation (and, last, the CPU
     seconds of the whole command: its process and every worker process), and the search."""
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "run"
-        cpu = _children_cpu()
+        cpu = children_cpu()
         dtcc_evolve(CONFIG, seed, out, "--generations", str(generations),
                     "--workers", str(WORKERS), *options)
-        cpu = _children_cpu() - cpu
+        cpu = children_cpu() - cpu
         best = json.loads((out / "best.policy.json").read_text())
         with (out / "log.csv").open(newline="") as handle:
             rows = list(csv.DictReader(handle))

@@ -14,6 +14,7 @@ import csv
 import json
 import os
 import platform
+import resource
 import subprocess
 import sys
 import tempfile
@@ -92,6 +93,12 @@ def save(name: str, data: dict[str, Any], write: bool, path: Path | None = None,
     tracked = path.parent == TRACKED
     print(f"wrote {shown}" + ("" if tracked else "  (--write replaces the tracked results)"))
     return path
+
+
+def children_cpu() -> float:
+    """CPU seconds of this process's finished children (a CLI run and all its workers)."""
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
 
 
 def dtcc_evolve(config: Path, seed: int, out: Path, *options: str) -> float:

@@ -23,13 +23,14 @@ from __future__ import annotations
 import argparse
 import csv
 import math
-import resource
 import tempfile
-import tomllib
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from results_io import ROOT, add_write_flag, dtcc_evolve, save
+from results_io import ROOT, add_write_flag, children_cpu, dtcc_evolve, save
+
+from dtcc.kinds.vision.config import dump_toml, load_vision_config
 
 WORKERS = 2
 TABLE_PAIRS = 50 * 50
@@ -37,51 +38,27 @@ THESIS_SAVED = 0.41
 ESTIMATE_WORKERS = (10, 70, 200)
 
 
-def _children_cpu() -> float:
-    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return usage.ru_utime + usage.ru_stime
-
-
 def _slice_config(game: str, size: int, folder: Path) -> tuple[Path, int]:
     """The full config with ``size`` × ``size`` pairs, no skipping, a one-episode test."""
-    source = ROOT / "examples" / f"{game}.toml"
-    text = source.read_text()
-    data = tomllib.loads(text)
-    generations = int(data["run"]["generations"])
-    for table, key, value in (("vision", "population", size), ("tree", "population", size),
-                              ("tree", "tournament", min(size, data["tree"]["tournament"])),
-                              ("clustering", "enabled", "false"), ("test", "episodes", 1),
-                              ("test", "max_steps", 100)):
-        text = _set(text, table, key, value)
+    full = load_vision_config(ROOT / "examples" / f"{game}.toml")
+    cut = replace(full, vision=replace(full.vision, population=size),
+                  tree=replace(full.tree, population=size,
+                               tournament=min(size, full.tree.tournament)),
+                  clustering=replace(full.clustering, enabled=False),
+                  test=replace(full.test, episodes=1, max_steps=100))
     path = folder / f"{game}_slice.toml"
-    path.write_text(text)
-    return path, generations
-
-
-def _set(text: str, table: str, key: str, value: object) -> str:
-    """``key = value`` in ``[table]`` of a TOML text (added if the table lacks it)."""
-    lines = text.splitlines()
-    start = lines.index(f"[{table}]") if f"[{table}]" in lines else None
-    if start is None:
-        return text + f"\n[{table}]\n{key} = {value}\n"
-    end = next((i for i in range(start + 1, len(lines)) if lines[i].startswith("[")),
-               len(lines))
-    for i in range(start + 1, end):
-        if lines[i].split("=")[0].strip() == key:
-            lines[i] = f"{key} = {value}"
-            return "\n".join(lines) + "\n"
-    lines.insert(start + 1, f"{key} = {value}")
-    return "\n".join(lines) + "\n"
+    path.write_text(dump_toml(cut))
+    return path, full.run.generations
 
 
 def time_slice(game: str, size: int, seed: int) -> dict[str, Any]:
     """Generation 0 of the slice on a 2-worker LocalCluster: seconds, pairs, frames."""
     with tempfile.TemporaryDirectory() as tmp:
         config, generations = _slice_config(game, size, Path(tmp))
-        cpu = _children_cpu()
+        cpu = children_cpu()
         wall = dtcc_evolve(config, seed, Path(tmp) / "run", "--generations", "0",
                            "--workers", str(WORKERS), "--scheduler", "local")
-        cpu = _children_cpu() - cpu
+        cpu = children_cpu() - cpu
         with (Path(tmp) / "run" / "log.csv").open(newline="") as handle:
             row = list(csv.DictReader(handle))[-1]
     pairs = int(row["evaluations"])

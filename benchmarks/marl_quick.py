@@ -52,7 +52,8 @@ def main() -> None:
     assert random is not None
     for run in runs:
         run["kills_margin_se"] = _margin(run["team"], random)
-    data = {"config": args.config, "seeds": args.seeds, "generations": args.generations,
+    data = {"config": args.config, "config_text": (ROOT / args.config).read_text(),
+            "seeds": args.seeds, "generations": args.generations,
             "test_seed": 0, "random": random,
             "kills_mean_per_seed": [r["team"]["kills_mean"] for r in runs],
             "kills_margin_se_per_seed": [round(r["kills_margin_se"], 2) for r in runs],

@@ -61,7 +61,8 @@ def run(game: str, episodes: int, out_root: Path, seed: int = 0) -> dict[str, ob
     baseline = _test(policy, episodes, GAMES[game], "--baseline", "random")
     pairs = sum(int(r["pairs"]) for r in rows)
     evaluated = sum(int(r["evaluations"]) for r in rows)
-    return {"config": str(config.relative_to(ROOT)), "seed": seed,
+    return {"config": str(config.relative_to(ROOT)), "config_text": config.read_text(),
+            "seed": seed,
             "evolve_seconds": round(seconds, 1),
             "generations": len(rows), "train_best": metrics["train_mean"],
             "complexity_M": metrics["complexity_M"], "pairs": pairs, "evaluated": evaluated,

@@ -2,17 +2,14 @@
 
     python benchmarks/vision_quick.py
     python benchmarks/vision_quick.py --games boxing --seeds 0 1 2 --episodes 100
-    python benchmarks/vision_quick.py --scale hour --games pong --seeds 0 --episodes 100
 
-For each of examples/{quick,hour}/{pong,bowling,boxing}.toml (``--scale``) and each
-``--seeds`` run seed:
+For each of examples/quick/{pong,bowling,boxing}.toml and each ``--seeds`` run seed:
 ``dtcc evolve`` (the config's workers, its wall time), then ``dtcc test --json`` of the best
 pipeline and ``dtcc test --json --baseline random`` on the same test episodes, each
 ``--episodes`` episodes capped at the game's ``--max-steps`` below (a pipeline that never
 throws would play Bowling's 108 000 frames), and the pipeline's margin over random actions
-in standard errors of the difference. Writes ``vision_quick.json`` or ``vision_hour.json``
-(``--write``: the tracked copy); a game run for several seeds lists each seed's figures
-under ``seeds``.
+in standard errors of the difference. Writes ``vision_quick.json`` (``--write``: the tracked
+copy); a game run for several seeds lists each seed's figures under ``seeds``.
 """
 
 from __future__ import annotations
@@ -49,9 +46,8 @@ def _test(policy: Path, episodes: int, cap: int, *extra: str) -> dict[str, objec
     return dict(json.loads(done.stdout))
 
 
-def run(game: str, episodes: int, out_root: Path, seed: int = 0,
-        scale: str = "quick") -> dict[str, object]:
-    config = ROOT / "examples" / scale / f"{game}.toml"
+def run(game: str, episodes: int, out_root: Path, seed: int = 0) -> dict[str, object]:
+    config = ROOT / "examples" / "quick" / f"{game}.toml"
     out = out_root / game / f"s{seed}"
     seconds = dtcc_evolve(config, seed, out)
     log = (out / "log.csv").read_text().splitlines()
@@ -69,10 +65,17 @@ def run(game: str, episodes: int, out_root: Path, seed: int = 0,
             "seed": seed,
             "evolve_seconds": round(seconds, 1),
             "generations": len(rows), "train_best": metrics["train_mean"],
+            "best_generation": _first_at_best(rows),
             "complexity_M": metrics["complexity_M"], "pairs": pairs, "evaluated": evaluated,
             "saved_share": round(1 - evaluated / pairs, 3), "test_max_steps": GAMES[game],
             "pipeline": pipeline, "random": baseline, "test_seconds": round(test_seconds, 1),
             **margin(pipeline, baseline, episodes)}
+
+
+def _first_at_best(rows: list[dict[str, str]]) -> int:
+    """The first generation whose best-ever score is the run's final one."""
+    final = float(rows[-1]["best_ever"])
+    return next(i for i, r in enumerate(rows) if float(r["best_ever"]) == final)
 
 
 def margin(pipeline: dict[str, object], baseline: dict[str, object],
@@ -96,22 +99,19 @@ def main() -> None:
                         help="run seeds (several: the entry lists every seed's figures)")
     parser.add_argument("--out-root", type=Path, default=None,
                         help="keep the run directories here (default: a temporary folder)")
-    parser.add_argument("--scale", choices=("quick", "hour"), default="quick",
-                        help="examples/quick/ (vision_quick.json) or examples/hour/ "
-                             "(vision_hour.json)")
     add_write_flag(parser)
     args = parser.parse_args()
-    name = f"vision_{args.scale}.json"
     # Games not run this time keep their entries (each entry names its own command).
-    results: dict[str, object] = dict(read_results(name, args.write).get("games", {}))
+    results: dict[str, object] = dict(read_results("vision_quick.json", args.write)
+                                      .get("games", {}))
     with tempfile.TemporaryDirectory() as tmp:
         root = args.out_root or Path(tmp)
         for game in args.games.split(","):
-            runs = [run(game, args.episodes, root, seed, args.scale) for seed in args.seeds]
+            runs = [run(game, args.episodes, root, seed) for seed in args.seeds]
             entry = runs[0] if len(runs) == 1 else {"seeds": runs}
             results[game] = {**entry, "command": command(), "provenance": provenance()}
             print(json.dumps({game: results[game]}))
-    save(name, {"episodes": args.episodes, "games": results}, args.write)
+    save("vision_quick.json", {"episodes": args.episodes, "games": results}, args.write)
 
 
 if __name__ == "__main__":

@@ -34,21 +34,21 @@ def _seeds(game: str) -> list[dict[str, object]]:
 
 
 @pytest.mark.parametrize("game", GAMES)
-def test_published_seeds_were_run_with_the_shipped_config(game: str) -> None:
+def test_published_seeds_ran_the_shipped_config_within_ten_minutes(game: str) -> None:
     runs = _seeds(game)
     assert [run["seed"] for run in runs] == [0, 1, 2]
     assert all(run["config_text"] == _config(game).read_text() for run in runs), \
         f"re-run the README's vision_quick.py command for {game}"
+    assert all(float(run["evolve_seconds"]) <= 600 for run in runs)  # type: ignore[arg-type]
 
 
 @pytest.mark.parametrize("game", sorted(BARS))
-def test_every_published_seed_clears_its_bar_within_ten_minutes(game: str) -> None:
+def test_every_published_seed_clears_its_bar(game: str) -> None:
     for run in _seeds(game):
         pipeline, random = run["pipeline"], run["random"]
         assert isinstance(pipeline, dict) and isinstance(random, dict)
         assert pipeline["mean"] - random["mean"] >= BARS[game], run["seed"]
         assert run["margin"] == round(pipeline["mean"] - random["mean"], 3)
-        assert float(run["evolve_seconds"]) <= 600, run["seed"]  # type: ignore[arg-type]
 
 
 @pytest.mark.parametrize("game", GAMES)
@@ -59,7 +59,6 @@ def test_the_margin_in_standard_errors_is_the_difference_over_its_error(game: st
         se = math.sqrt((pipeline["std"] ** 2 + random["std"] ** 2) / pipeline["episodes"])
         assert pipeline["episodes"] == random["episodes"] == 100
         assert run["margin_se"] == pytest.approx(run["margin"] / se, abs=0.01)  # type: ignore[operator]
-        assert float(run["evolve_seconds"]) <= 600, run["seed"]  # type: ignore[arg-type]
 
 
 def test_quick_pong_wins_whole_games_on_two_published_seeds() -> None:
